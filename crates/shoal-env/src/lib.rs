@@ -1,0 +1,1 @@
+//! shoal-env: filled by later work.

@@ -1,0 +1,1 @@
+//! shoal-particles: filled by later work.

@@ -1,0 +1,16 @@
+//! Rigid bodies, shapes, collision, a sequential-impulse contact solver and joints with Box2D
+//! 2.3.0 semantics (the engine inside liquidfun 1.1.0), written natively for shoal.
+//!
+//! Units are SI: metres, kilograms, seconds, radians. Being a 2D world, densities are kg/m².
+
+pub mod aabb;
+pub mod error;
+pub mod math;
+pub mod settings;
+pub mod shape;
+
+pub use aabb::Aabb;
+pub use error::{RigidError, RigidResult};
+pub use glam::Vec2;
+pub use math::{Rot, Transform};
+pub use shape::{CircleShape, EdgeShape, MassData, PolygonShape, Shape};

@@ -1,0 +1,1 @@
+//! shoal-swimmers: filled by later work.
