@@ -28,7 +28,11 @@ pub enum RigidError {
 /// Result alias for fallible rigid-body operations.
 pub type RigidResult<T> = Result<T, RigidError>;
 
-pub(crate) fn invalid(field: &'static str, value: impl std::fmt::Debug, reason: &'static str) -> RigidError {
+pub(crate) fn invalid(
+    field: &'static str,
+    value: impl std::fmt::Debug,
+    reason: &'static str,
+) -> RigidError {
     RigidError::InvalidParameter {
         field,
         value: format!("{value:?}"),
@@ -55,6 +59,7 @@ pub(crate) fn check_finite_vec(field: &'static str, v: glam::Vec2) -> RigidResul
 }
 
 /// Checks that a scalar is finite and >= 0.
+#[allow(dead_code)]
 pub(crate) fn check_non_negative(field: &'static str, v: f32) -> RigidResult<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())

@@ -4,13 +4,17 @@
 //! Units are SI: metres, kilograms, seconds, radians. Being a 2D world, densities are kg/m².
 
 pub mod aabb;
+pub mod collision;
 pub mod error;
+pub mod handle;
 pub mod math;
 pub mod settings;
 pub mod shape;
+pub mod solver_data;
 
 pub use aabb::Aabb;
 pub use error::{RigidError, RigidResult};
 pub use glam::Vec2;
+pub use handle::{BodyHandle, FixtureHandle, JointHandle};
 pub use math::{Rot, Transform};
 pub use shape::{CircleShape, EdgeShape, MassData, PolygonShape, Shape};

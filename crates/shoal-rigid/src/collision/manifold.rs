@@ -94,7 +94,13 @@ pub struct WorldManifold {
 
 impl WorldManifold {
     /// Box2D's `b2WorldManifold::Initialize`.
-    pub fn new(m: &Manifold, xf_a: &Transform, radius_a: f32, xf_b: &Transform, radius_b: f32) -> WorldManifold {
+    pub fn new(
+        m: &Manifold,
+        xf_a: &Transform,
+        radius_a: f32,
+        xf_b: &Transform,
+        radius_b: f32,
+    ) -> WorldManifold {
         let mut out = WorldManifold::default();
         if m.point_count == 0 {
             return out;
@@ -117,7 +123,8 @@ impl WorldManifold {
                 let plane_point = xf_a.apply(m.local_point);
                 for i in 0..m.point_count {
                     let clip_point = xf_b.apply(m.points[i].local_point);
-                    let c_a = clip_point + (radius_a - (clip_point - plane_point).dot(out.normal)) * out.normal;
+                    let c_a = clip_point
+                        + (radius_a - (clip_point - plane_point).dot(out.normal)) * out.normal;
                     let c_b = clip_point - radius_b * out.normal;
                     out.points[i] = 0.5 * (c_a + c_b);
                     out.separations[i] = (c_b - c_a).dot(out.normal);
@@ -128,7 +135,8 @@ impl WorldManifold {
                 let plane_point = xf_b.apply(m.local_point);
                 for i in 0..m.point_count {
                     let clip_point = xf_a.apply(m.points[i].local_point);
-                    let c_b = clip_point + (radius_b - (clip_point - plane_point).dot(out.normal)) * out.normal;
+                    let c_b = clip_point
+                        + (radius_b - (clip_point - plane_point).dot(out.normal)) * out.normal;
                     let c_a = clip_point - radius_a * out.normal;
                     out.points[i] = 0.5 * (c_a + c_b);
                     out.separations[i] = (c_a - c_b).dot(out.normal);

@@ -48,7 +48,11 @@ impl EdgeShape {
     pub fn chain(points: &[Vec2], closed: bool) -> RigidResult<Vec<EdgeShape>> {
         let n = points.len();
         if n < if closed { 3 } else { 2 } {
-            return Err(invalid("chain.points", n, "a chain needs >= 2 points (>= 3 for a loop)"));
+            return Err(invalid(
+                "chain.points",
+                n,
+                "a chain needs >= 2 points (>= 3 for a loop)",
+            ));
         }
         let count = if closed { n } else { n - 1 };
         let at = |i: isize| -> Option<Vec2> {

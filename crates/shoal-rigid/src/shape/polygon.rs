@@ -27,7 +27,12 @@ impl PolygonShape {
 
     /// A box of half-widths `hx`, `hy` (m) centred at `center` (body frame, m) and rotated by
     /// `angle` (rad) — Box2D's `SetAsBox(hx, hy, center, angle)`.
-    pub fn new_oriented_box(hx: f32, hy: f32, center: Vec2, angle: f32) -> RigidResult<PolygonShape> {
+    pub fn new_oriented_box(
+        hx: f32,
+        hy: f32,
+        center: Vec2,
+        angle: f32,
+    ) -> RigidResult<PolygonShape> {
         check_positive("PolygonShape.box.half_width", hx)?;
         check_positive("PolygonShape.box.half_height", hy)?;
         check_finite_vec("PolygonShape.box.center", center)?;
@@ -66,7 +71,11 @@ impl PolygonShape {
     pub fn new(points: &[Vec2]) -> RigidResult<PolygonShape> {
         let n = points.len();
         if !(3..=MAX_POLYGON_VERTICES).contains(&n) {
-            return Err(invalid("PolygonShape.vertices", n, "a polygon needs 3 to 8 vertices"));
+            return Err(invalid(
+                "PolygonShape.vertices",
+                n,
+                "a polygon needs 3 to 8 vertices",
+            ));
         }
         for &p in points {
             check_finite_vec("PolygonShape.vertices", p)?;
@@ -102,7 +111,11 @@ impl PolygonShape {
         }
         let (centroid, area) = compute_centroid(&vertices);
         if !(area > f32::EPSILON) {
-            return Err(invalid("PolygonShape.vertices", points, "polygon has zero area"));
+            return Err(invalid(
+                "PolygonShape.vertices",
+                points,
+                "polygon has zero area",
+            ));
         }
         Ok(Self::from_parts(&vertices, &normals, centroid))
     }
@@ -148,7 +161,11 @@ impl PolygonShape {
         let rebuilt = PolygonShape::new(self.vertices())?;
         for (a, b) in rebuilt.normals().iter().zip(self.normals()) {
             if (*a - *b).length() > 1e-3 {
-                return Err(invalid("PolygonShape.normals", b, "normals do not match the faces"));
+                return Err(invalid(
+                    "PolygonShape.normals",
+                    b,
+                    "normals do not match the faces",
+                ));
             }
         }
         Ok(())
@@ -355,7 +372,12 @@ mod tests {
         ])
         .unwrap();
         assert_eq!(p.vertices()[0], Vec2::new(1.0, 0.0));
-        assert!(cross(p.vertices()[1] - p.vertices()[0], p.vertices()[2] - p.vertices()[0]) > 0.0);
+        assert!(
+            cross(
+                p.vertices()[1] - p.vertices()[0],
+                p.vertices()[2] - p.vertices()[0]
+            ) > 0.0
+        );
         let m = p.compute_mass(2.0);
         assert!((m.mass - 1.0).abs() < 1e-6);
         assert!((m.center - Vec2::splat(1.0 / 3.0)).length() < 1e-6);
