@@ -42,8 +42,9 @@ impl Rot {
         Vec2::new(self.c * v.x + self.s * v.y, -self.s * v.x + self.c * v.y)
     }
 
-    /// `self * other`.
+    /// `self * other` (Box2D's `b2Mul(q, r)`).
     #[inline]
+    #[allow(clippy::should_implement_trait)]
     pub fn mul(self, other: Rot) -> Rot {
         Rot {
             s: self.s * other.c + self.c * other.s,
