@@ -1,0 +1,1 @@
+//! Narrow-phase tests (hand-checked cases).
