@@ -78,3 +78,6 @@ pub fn test_overlap(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) ->
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod broad_tests;
