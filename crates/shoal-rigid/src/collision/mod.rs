@@ -13,6 +13,7 @@ pub mod dynamic_tree;
 mod ep_collider;
 pub mod manifold;
 pub mod sweep_and_prune;
+pub mod toi;
 
 pub use broad_phase::BroadPhase;
 pub use collide_circle::{collide_circles, collide_polygon_and_circle};
@@ -25,6 +26,7 @@ pub use manifold::{
     ContactFeature, FeatureType, Manifold, ManifoldPoint, ManifoldType, WorldManifold,
 };
 pub use sweep_and_prune::SweepAndPrune;
+pub use toi::{time_of_impact, Sweep, ToiInput, ToiOutput, ToiState};
 
 pub use crate::shape::ShapeKind;
 
