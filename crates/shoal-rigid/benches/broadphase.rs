@@ -178,7 +178,7 @@ fn bench_tree(c: &mut Criterion, name: &str, mut scene: Scene) {
                 prev[k] = b;
             }
             let mut count = 0u32;
-            bp.update_pairs(|a, b| count += a ^ b);
+            bp.update_pairs(|a, b| count = count.wrapping_add(a ^ b));
             black_box(count)
         })
     });
@@ -196,7 +196,7 @@ fn bench_sap(c: &mut Criterion, name: &str, mut scene: Scene) {
             all.extend_from_slice(&statics);
             all.extend_from_slice(&scene.aabbs);
             let mut count = 0usize;
-            sap.find_pairs(&all, |a, b| count += a ^ b);
+            sap.find_pairs(&all, |a, b| count = count.wrapping_add(a ^ b));
             black_box(count)
         })
     });

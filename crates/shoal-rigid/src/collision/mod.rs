@@ -45,8 +45,8 @@ pub fn can_collide(a: ShapeKind, b: ShapeKind) -> bool {
     !(a == ShapeKind::Edge && b == ShapeKind::Edge)
 }
 
-/// Manifold of a canonically ordered pair (see [`should_swap`]). Pairs out of canonical order
-/// and edge-edge pairs give an empty manifold: the contact layer must never ask for them.
+/// Manifold of a canonically ordered pair (see [`should_swap`]). Edge-edge pairs give an empty
+/// manifold; a pair out of canonical order is a caller bug (debug assertion, else empty).
 pub fn collide(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) -> Manifold {
     match (a, b) {
         (Shape::Circle(ca), Shape::Circle(cb)) => collide_circles(ca, xf_a, cb, xf_b),
@@ -55,9 +55,12 @@ pub fn collide(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) -> Mani
         (Shape::Edge(ea), Shape::Circle(cb)) => collide_edge_and_circle(ea, xf_a, cb, xf_b),
         (Shape::Edge(ea), Shape::Polygon(pb)) => collide_edge_and_polygon(ea, xf_a, pb, xf_b),
         _ => {
+            // Only edge-edge is legitimately empty; a swapped pair is a bug in the caller.
             debug_assert!(
-                !can_collide(a.kind(), b.kind()) || should_swap(a.kind(), b.kind()),
-                "collide() called on an unexpected pair"
+                !can_collide(a.kind(), b.kind()),
+                "collide({:?}, {:?}): pair not in should_swap order",
+                a.kind(),
+                b.kind()
             );
             Manifold::default()
         }

@@ -41,6 +41,22 @@ fn registry_order_and_edge_edge() {
     assert!(should_swap(Polygon, Edge));
     assert!(!can_collide(Edge, Edge));
     assert!(can_collide(Edge, Polygon) && can_collide(Circle, Circle));
+    // Two crossing edges: no manifold, as in Box2D.
+    let e = Shape::Edge(EdgeShape::new(Vec2::new(-1.0, 0.0), Vec2::new(1.0, 0.0)).unwrap());
+    let m = collide(&e, &xf(0.0, 0.0, 0.0), &e, &xf(0.0, 0.0, 1.0));
+    assert_eq!(m.point_count, 0);
+}
+
+#[test]
+#[should_panic(expected = "should_swap order")]
+fn swapped_pair_is_caught_in_debug() {
+    // The test profile keeps debug assertions on.
+    collide(
+        &circle(0.5),
+        &xf(0.0, 0.0, 0.0),
+        &boxed(0.5, 0.5),
+        &xf(0.1, 0.0, 0.0),
+    );
 }
 
 #[test]
