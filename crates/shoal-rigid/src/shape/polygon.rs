@@ -158,12 +158,27 @@ impl PolygonShape {
     }
 
     pub(crate) fn validate(&self) -> RigidResult<()> {
-        let rebuilt = PolygonShape::new(self.vertices())?;
-        for (a, b) in rebuilt.normals().iter().zip(self.normals()) {
-            if (*a - *b).length() > 1e-3 {
+        // The hull re-run checks count, finiteness, convexity and area. Its vertex order may
+        // start at another vertex than ours (SetAsBox's order differs from the hull's), so the
+        // winding and normals are checked against this polygon's own faces.
+        PolygonShape::new(self.vertices())?;
+        let n = self.count;
+        for i in 0..n {
+            let v0 = self.vertex_buf[i];
+            let v1 = self.vertex_buf[(i + 1) % n];
+            let v2 = self.vertex_buf[(i + 2) % n];
+            if cross(v1 - v0, v2 - v1) <= 0.0 {
+                return Err(invalid(
+                    "PolygonShape.vertices",
+                    self.vertices(),
+                    "vertices must be counter-clockwise",
+                ));
+            }
+            let expected = normalize(cross_vs(v1 - v0, 1.0)).1;
+            if (expected - self.normal_buf[i]).length() > 1e-3 {
                 return Err(invalid(
                     "PolygonShape.normals",
-                    b,
+                    self.normal_buf[i],
                     "normals do not match the faces",
                 ));
             }
