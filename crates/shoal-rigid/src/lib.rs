@@ -7,6 +7,7 @@ pub mod aabb;
 pub mod collision;
 pub mod error;
 pub mod handle;
+pub mod joints;
 pub mod math;
 pub mod settings;
 pub mod shape;
