@@ -18,6 +18,8 @@ mod harness;
 #[cfg(test)]
 mod tests_distance;
 #[cfg(test)]
+mod tests_edge_cases;
+#[cfg(test)]
 mod tests_prismatic;
 #[cfg(test)]
 mod tests_revolute;
@@ -138,6 +140,16 @@ impl Joint {
             JointKind::Prismatic(j) => j.local_anchor_b(),
             JointKind::Weld(j) => j.local_anchor_b(),
         }
+    }
+
+    /// Anchor on body A in the world frame given A's transform, m (`GetAnchorA`).
+    pub fn anchor_a(&self, xf_a: &Transform) -> Vec2 {
+        xf_a.apply(self.local_anchor_a())
+    }
+
+    /// Anchor on body B in the world frame given B's transform, m (`GetAnchorB`).
+    pub fn anchor_b(&self, xf_b: &Transform) -> Vec2 {
+        xf_b.apply(self.local_anchor_b())
     }
 
     /// Box2D's `InitVelocityConstraints`: captures the bodies' solver data, computes effective
