@@ -320,3 +320,37 @@ fn changing_the_rest_length_every_step_is_followed() {
         "invalid DistanceJoint.length = -1.0: must be finite and >= 0"
     );
 }
+
+#[test]
+fn hanging_mass_stretches_the_spring_by_g_over_omega_squared() {
+    // Box2D's stiffness is k = m_eff ω² with m_eff = 1/K; hanging from a static anchor through
+    // its centre, m_eff is the body's mass, so the static stretch is m g / k = g / ω²
+    // whatever the mass, and the joint carries the weight.
+    for (hz, mass) in [(2.0f32, 3.0f32), (5.0, 0.2)] {
+        let mut rig = Rig::new(Vec2::new(0.0, -10.0));
+        let ground = rig.add_body(RigBody::fixed(Vec2::ZERO));
+        let bob = rig.add_body(RigBody::dynamic(Vec2::new(0.0, -1.0), mass, 0.01));
+        let mut def = DistanceJointDef::new(ground, bob);
+        def.length = 1.0;
+        def.frequency_hz = hz;
+        def.damping_ratio = 1.0;
+        rig.add_joint(def);
+        for _ in 0..5000 {
+            rig.step(DT, 8, 3);
+        }
+        let omega = 2.0 * std::f32::consts::PI * hz;
+        let stretch = -rig.body(bob).c.y - 1.0;
+        // The discrete steady state is exact (bias/γ = C h k), so only rounding and the
+        // remains of the critically damped transient (e^{−ωt}, t = 5 s: < 1e-20) are left.
+        assert!(
+            (stretch - 10.0 / (omega * omega)).abs() < 1e-5,
+            "{hz} Hz: stretch {stretch}"
+        );
+        let f = rig.joints[0].reaction_force(1.0 / DT);
+        // The reaction is the force on B: up, balancing the weight.
+        assert!(
+            (f.y - mass * 10.0).abs() < 1e-3 * mass * 10.0,
+            "{hz} Hz: force {f}"
+        );
+    }
+}
