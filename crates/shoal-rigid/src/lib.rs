@@ -9,6 +9,7 @@ pub mod collision;
 pub mod error;
 pub mod fixture;
 pub mod handle;
+pub mod joints;
 pub mod math;
 pub mod settings;
 pub mod shape;
