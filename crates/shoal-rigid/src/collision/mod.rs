@@ -13,6 +13,7 @@ pub mod dynamic_tree;
 mod ep_collider;
 pub mod manifold;
 pub mod sweep_and_prune;
+pub mod toi;
 
 pub use broad_phase::BroadPhase;
 pub use collide_circle::{collide_circles, collide_polygon_and_circle};
@@ -25,6 +26,7 @@ pub use manifold::{
     ContactFeature, FeatureType, Manifold, ManifoldPoint, ManifoldType, WorldManifold,
 };
 pub use sweep_and_prune::SweepAndPrune;
+pub use toi::{time_of_impact, Sweep, ToiInput, ToiOutput, ToiState};
 
 pub use crate::shape::ShapeKind;
 
@@ -43,8 +45,8 @@ pub fn can_collide(a: ShapeKind, b: ShapeKind) -> bool {
     !(a == ShapeKind::Edge && b == ShapeKind::Edge)
 }
 
-/// Manifold of a canonically ordered pair (see [`should_swap`]). Pairs out of canonical order
-/// and edge-edge pairs give an empty manifold: the contact layer must never ask for them.
+/// Manifold of a canonically ordered pair (see [`should_swap`]). Edge-edge pairs give an empty
+/// manifold; a pair out of canonical order is a caller bug (debug assertion, else empty).
 pub fn collide(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) -> Manifold {
     match (a, b) {
         (Shape::Circle(ca), Shape::Circle(cb)) => collide_circles(ca, xf_a, cb, xf_b),
@@ -53,9 +55,12 @@ pub fn collide(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) -> Mani
         (Shape::Edge(ea), Shape::Circle(cb)) => collide_edge_and_circle(ea, xf_a, cb, xf_b),
         (Shape::Edge(ea), Shape::Polygon(pb)) => collide_edge_and_polygon(ea, xf_a, pb, xf_b),
         _ => {
+            // Only edge-edge is legitimately empty; a swapped pair is a bug in the caller.
             debug_assert!(
-                !can_collide(a.kind(), b.kind()) || should_swap(a.kind(), b.kind()),
-                "collide() called on an unexpected pair"
+                !can_collide(a.kind(), b.kind()),
+                "collide({:?}, {:?}): pair not in should_swap order",
+                a.kind(),
+                b.kind()
             );
             Manifold::default()
         }
@@ -78,3 +83,6 @@ pub fn test_overlap(a: &Shape, xf_a: &Transform, b: &Shape, xf_b: &Transform) ->
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod broad_tests;
