@@ -400,3 +400,68 @@ fn bad_input_is_rejected_with_field_names() {
     assert!(world.set_awake(b, true).is_err());
     assert!(world.destroy_body(b).is_err());
 }
+
+#[test]
+fn joints_validate_and_disable_collision_between_their_bodies() {
+    use shoal_rigid::joints::{JointDef, RevoluteJointDef};
+    let mut world = World::new(Vec2::ZERO);
+    let a = dynamic_box(&mut world, Vec2::ZERO, 0.5, 0.5);
+    let b = dynamic_box(&mut world, Vec2::new(0.5, 0.0), 0.5, 0.5);
+    // A joint of a body to itself names the field.
+    let e = world
+        .create_joint(&JointDef::Revolute(RevoluteJointDef::new(a, a)))
+        .unwrap_err();
+    assert_eq!(field_of(e), "RevoluteJointDef.body_b");
+    // A joint to a dead body is a handle error.
+    let dead = world.create_body(&BodyDef::dynamic(Vec2::ZERO)).unwrap();
+    world.destroy_body(dead).unwrap();
+    assert!(matches!(
+        world.create_joint(&JointDef::Revolute(RevoluteJointDef::new(a, dead))),
+        Err(RigidError::InvalidHandle { what: "body", .. })
+    ));
+
+    // The overlapping boxes touch until a joint (collide_connected = false) joins them.
+    world.step(DT, 8, 3).unwrap();
+    world.step(DT, 8, 3).unwrap();
+    assert_eq!(world.contacts().filter(|c| c.touching).count(), 1);
+    let (xa, xb) = (world.body(a).transform(), world.body(b).transform());
+    let def = RevoluteJointDef::initialize(a, &xa, 0.0, b, &xb, 0.0, Vec2::new(0.25, 0.0));
+    let j = world.create_joint(&JointDef::Revolute(def)).unwrap();
+    world.step(DT, 8, 3).unwrap();
+    assert_eq!(world.contact_count(), 0, "joined bodies still in contact");
+    assert_eq!(world.body(a).joints().collect::<Vec<_>>(), vec![j]);
+    // After the joint goes, the pair forms again once the broad phase re-pairs a proxy:
+    // Box2D 2.3 re-pairs only proxies that moved out of their fat AABB or were touched, and
+    // `set_filter` touches the fixture's proxy.
+    world.destroy_joint(j).unwrap();
+    assert!(world.destroy_joint(j).is_err());
+    let fa = world.body(a).fixtures()[0];
+    world.set_filter(fa, Filter::default()).unwrap();
+    world.step(DT, 8, 3).unwrap();
+    world.step(DT, 8, 3).unwrap();
+    assert_eq!(world.contacts().filter(|c| c.touching).count(), 1);
+}
+
+#[test]
+fn same_inputs_same_numbers() {
+    // Two identical worlds stepped identically agree bit for bit (no hidden global state,
+    // no hash-ordered iteration).
+    let run = || {
+        let mut world = World::new(Vec2::new(0.0, -10.0));
+        ground_box(&mut world, 10.0);
+        let bodies: Vec<_> = (0..10)
+            .map(|i| {
+                let x = 0.3 * (i % 3) as f32;
+                dynamic_box(&mut world, Vec2::new(x, 1.0 + 1.1 * i as f32), 0.4, 0.3)
+            })
+            .collect();
+        for _ in 0..200 {
+            world.step(DT, 8, 3).unwrap();
+        }
+        bodies
+            .iter()
+            .map(|&b| (world.body(b).position(), world.body(b).angle()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
+}

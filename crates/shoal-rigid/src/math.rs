@@ -44,6 +44,7 @@ impl Rot {
 
     /// `self * other`.
     #[inline]
+    #[allow(clippy::should_implement_trait)]
     pub fn mul(self, other: Rot) -> Rot {
         Rot {
             s: self.s * other.c + self.c * other.s,

@@ -110,7 +110,7 @@ impl PolygonShape {
             normals.push(normalize(cross_vs(edge, 1.0)).1);
         }
         let (centroid, area) = compute_centroid(&vertices);
-        if !(area > f32::EPSILON) {
+        if area.is_nan() || area <= f32::EPSILON {
             return Err(invalid(
                 "PolygonShape.vertices",
                 points,
