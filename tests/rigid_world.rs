@@ -243,6 +243,53 @@ fn moderate_speed_circle_stops_at_edge_wall() {
     assert!(world.body(b).linear_velocity().x.abs() < 1e-3);
 }
 
+/// A 0.25 m circle shot at `speed` (m/s) towards an edge wall 5 m away; returns its largest x.
+fn shoot_at_wall(speed: f32, continuous: bool) -> f32 {
+    let mut world = World::new(Vec2::ZERO);
+    world.set_continuous(continuous);
+    let wall = world
+        .create_body(&BodyDef::fixed(Vec2::new(5.0, 0.0)))
+        .unwrap();
+    world
+        .create_fixture(
+            wall,
+            &FixtureDef::new(EdgeShape::new(Vec2::new(0.0, -2.0), Vec2::new(0.0, 2.0)).unwrap()),
+        )
+        .unwrap();
+    let b = world
+        .create_body(&BodyDef {
+            body_type: BodyType::Dynamic,
+            linear_velocity: Vec2::new(speed, 0.0),
+            ..BodyDef::default()
+        })
+        .unwrap();
+    world
+        .create_fixture(
+            b,
+            &FixtureDef::new(CircleShape::new(Vec2::ZERO, 0.25).unwrap()).with_density(1.0),
+        )
+        .unwrap();
+    let mut max_x = f32::MIN;
+    for _ in 0..60 {
+        world.step(DT, 8, 3).unwrap();
+        max_x = max_x.max(world.body(b).position().x);
+    }
+    max_x
+}
+
+#[test]
+fn fast_circle_does_not_tunnel_through_edge_wall() {
+    // 90 m/s at 60 Hz is 1.5 m per step, six radii, and the discrete poses (x = 4.5, 6.0)
+    // straddle the wall at x = 5: the time-of-impact pass must stop the circle in front of it.
+    let max_x = shoot_at_wall(90.0, true);
+    // It reaches the wall (within the TOI target separation, a few slops) but never the far
+    // side: centre at most 5 - radius + slop.
+    assert!(max_x < 5.0 - 0.25 + 0.005, "passed the wall: {max_x}");
+    assert!(max_x > 5.0 - 0.25 - 0.05, "stopped short: {max_x}");
+    // Without continuous collision it tunnels (this checks the scene is a real test).
+    assert!(shoot_at_wall(90.0, false) > 6.0);
+}
+
 /// Drops a box onto the ground with the given filters; returns the box's final height.
 fn drop_with_filters(ground: Filter, falling: Filter) -> f32 {
     let mut world = World::new(Vec2::new(0.0, -10.0));

@@ -4,6 +4,7 @@
 //! [`BodyHandle`](crate::BodyHandle); everything that changes a body goes through the world,
 //! because it may have to wake islands, move broad-phase proxies or re-filter contacts.
 
+use crate::collision::Sweep;
 use crate::error::{check_finite, check_finite_vec, check_non_negative, RigidResult};
 use crate::handle::{FixtureHandle, JointHandle};
 use crate::math::{cross_sv, Rot, Transform};
@@ -46,7 +47,7 @@ pub struct BodyDef {
     pub awake: bool,
     /// Prevents rotation (inverse inertia 0).
     pub fixed_rotation: bool,
-    /// Fast body flag for continuous collision (kept for Box2D parity; see `World::set_continuous`).
+    /// A bullet also gets continuous collision against other dynamic bodies.
     pub bullet: bool,
     /// Multiplier of the world gravity (default 1).
     pub gravity_scale: f32,
@@ -103,21 +104,6 @@ impl BodyDef {
         check_finite("BodyDef.gravity_scale", self.gravity_scale)?;
         Ok(())
     }
-}
-
-/// Motion of the centre of mass over one step (Box2D's `b2Sweep`), for broad-phase sweeps.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Sweep {
-    /// Centre of mass in the body frame, m.
-    pub local_center: Vec2,
-    /// World centre of mass at the start of the step, m.
-    pub c0: Vec2,
-    /// World centre of mass now, m.
-    pub c: Vec2,
-    /// Angle at the start of the step, rad.
-    pub a0: f32,
-    /// Angle now, rad.
-    pub a: f32,
 }
 
 /// A contact touching a body, and the body on its other side.
@@ -191,6 +177,7 @@ impl Body {
                 c: def.position,
                 a0: def.angle,
                 a: def.angle,
+                alpha0: 0.0,
             },
             linear_velocity: def.linear_velocity,
             angular_velocity: def.angular_velocity,
@@ -394,6 +381,15 @@ impl Body {
             .joint_edges
             .iter()
             .any(|e| e.other == other && !e.collide_connected)
+    }
+
+    /// Moves the body to fraction `alpha` of its step sweep, which becomes the sweep's new
+    /// start (Box2D's `b2Body::Advance`, used by continuous collision).
+    pub(crate) fn advance(&mut self, alpha: f32) {
+        self.sweep.advance(alpha);
+        self.sweep.c = self.sweep.c0;
+        self.sweep.a = self.sweep.a0;
+        self.synchronize_transform();
     }
 
     /// Sets the centre of mass and moves the sweep with it, keeping the velocity of the

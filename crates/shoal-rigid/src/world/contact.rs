@@ -25,6 +25,12 @@ pub struct Contact {
     /// Set when a filter or joint changed: re-check `should_collide` at the next collide.
     pub(crate) filter_flag: bool,
     pub(crate) island_flag: bool,
+    /// `toi` is valid for this step's continuous pass.
+    pub(crate) toi_flag: bool,
+    /// Time-of-impact sub-steps this contact caused in this step.
+    pub(crate) toi_count: u32,
+    /// Cached time of impact, as a fraction of the step.
+    pub(crate) toi: f32,
     /// Neighbours in the world contact list (most recently created first, as Box2D's).
     pub(crate) prev: Option<u32>,
     pub(crate) next: Option<u32>,
@@ -59,6 +65,9 @@ impl Contact {
             enabled: true,
             filter_flag: false,
             island_flag: false,
+            toi_flag: false,
+            toi_count: 0,
+            toi: 1.0,
             prev: None,
             next: None,
         }

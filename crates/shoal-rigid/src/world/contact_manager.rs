@@ -176,20 +176,29 @@ impl ContactManager {
                 self.destroy(id, bodies, fixtures);
                 continue;
             }
-            let side_a = Side {
-                shape: &fixture_a.shape,
-                xf: bodies[ba.0].xf,
-                is_sensor: fixture_a.is_sensor,
-            };
-            let side_b = Side {
-                shape: &fixture_b.shape,
-                xf: bodies[bb.0].xf,
-                is_sensor: fixture_b.is_sensor,
-            };
-            if self.contacts[id].update(side_a, side_b) {
-                bodies[ba.0].wake();
-                bodies[bb.0].wake();
-            }
+            self.update_contact(id, bodies, fixtures);
+        }
+    }
+
+    /// Re-evaluates one contact at the bodies' current transforms; a touching change wakes
+    /// both bodies (Box2D's `b2Contact::Update`).
+    pub fn update_contact(&mut self, id: u32, bodies: &mut Arena<Body>, fixtures: &Arena<Fixture>) {
+        let c = &self.contacts[id];
+        let (ba, bb) = (c.body_a, c.body_b);
+        let (fixture_a, fixture_b) = (&fixtures[c.fixture_a.0], &fixtures[c.fixture_b.0]);
+        let side_a = Side {
+            shape: &fixture_a.shape,
+            xf: bodies[ba.0].xf,
+            is_sensor: fixture_a.is_sensor,
+        };
+        let side_b = Side {
+            shape: &fixture_b.shape,
+            xf: bodies[bb.0].xf,
+            is_sensor: fixture_b.is_sensor,
+        };
+        if self.contacts[id].update(side_a, side_b) {
+            bodies[ba.0].wake();
+            bodies[bb.0].wake();
         }
     }
 

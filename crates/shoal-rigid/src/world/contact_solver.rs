@@ -11,7 +11,8 @@ use crate::collision::{ManifoldType, WorldManifold};
 use crate::fixture::Fixture;
 use crate::math::{cross, cross_sv, cross_vs, normalize, Mat22, Rot, Transform};
 use crate::settings::{
-    BAUMGARTE, LINEAR_SLOP, MAX_LINEAR_CORRECTION, MAX_MANIFOLD_POINTS, VELOCITY_THRESHOLD,
+    BAUMGARTE, LINEAR_SLOP, MAX_LINEAR_CORRECTION, MAX_MANIFOLD_POINTS, TOI_BAUMGARTE,
+    VELOCITY_THRESHOLD,
 };
 use crate::solver_data::{Position, TimeStep, Velocity};
 use glam::Vec2;
@@ -329,6 +330,58 @@ impl ContactSolver {
         // The penetration tolerance is looser than slop so the solver does not push apart
         // contacts it has just made.
         min_separation >= -3.0 * LINEAR_SLOP
+    }
+}
+
+impl ContactSolver {
+    /// Position iteration of a time-of-impact sub-step: only the two bodies of the impact
+    /// (island indices `toi_a`, `toi_b`) move; everything else acts as fixed. True when the
+    /// deepest penetration is within `1.5·slop`.
+    pub fn solve_toi_position_constraints(
+        &self,
+        positions: &mut [Position],
+        toi_a: usize,
+        toi_b: usize,
+    ) -> bool {
+        let mut min_separation = 0.0f32;
+        for pc in &self.position {
+            let (ia, ib) = (pc.index_a, pc.index_b);
+            let moves = |i: usize| i == toi_a || i == toi_b;
+            let (m_a, i_a) = if moves(ia) {
+                (pc.inv_mass_a, pc.inv_i_a)
+            } else {
+                (0.0, 0.0)
+            };
+            let (m_b, i_b) = if moves(ib) {
+                (pc.inv_mass_b, pc.inv_i_b)
+            } else {
+                (0.0, 0.0)
+            };
+            let (mut c_a, mut a_a) = (positions[ia].c, positions[ia].a);
+            let (mut c_b, mut a_b) = (positions[ib].c, positions[ib].a);
+            for j in 0..pc.point_count {
+                let xf_a = origin_transform(&Position { c: c_a, a: a_a }, pc.local_center_a);
+                let xf_b = origin_transform(&Position { c: c_b, a: a_b }, pc.local_center_b);
+                let (normal, point, separation) = position_manifold(pc, &xf_a, &xf_b, j);
+                let r_a = point - c_a;
+                let r_b = point - c_b;
+                min_separation = min_separation.min(separation);
+                let c =
+                    (TOI_BAUMGARTE * (separation + LINEAR_SLOP)).clamp(-MAX_LINEAR_CORRECTION, 0.0);
+                let rn_a = cross(r_a, normal);
+                let rn_b = cross(r_b, normal);
+                let k = m_a + m_b + i_a * rn_a * rn_a + i_b * rn_b * rn_b;
+                let impulse = if k > 0.0 { -c / k } else { 0.0 };
+                let p = impulse * normal;
+                c_a -= m_a * p;
+                a_a -= i_a * cross(r_a, p);
+                c_b += m_b * p;
+                a_b += i_b * cross(r_b, p);
+            }
+            positions[ia] = Position { c: c_a, a: a_a };
+            positions[ib] = Position { c: c_b, a: a_b };
+        }
+        min_separation >= -1.5 * LINEAR_SLOP
     }
 }
 

@@ -28,13 +28,13 @@ pub(crate) struct Island {
 }
 
 impl Island {
-    fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.bodies.clear();
         self.contacts.clear();
         self.joints.clear();
     }
 
-    fn add_body(&mut self, h: BodyHandle, body: &mut Body) {
+    pub(crate) fn add_body(&mut self, h: BodyHandle, body: &mut Body) {
         body.island_index = self.bodies.len();
         self.bodies.push(h);
     }
@@ -276,6 +276,81 @@ impl Island {
                     ctx.bodies[bh.0].sleep();
                 }
             }
+        }
+    }
+}
+
+impl Island {
+    /// Box2D 2.3's `b2Island::SolveTOI`: push the two impact bodies (island indices `toi_a`,
+    /// `toi_b`) out of penetration, take that as the new start of their sweep, then solve
+    /// velocities without warm starting and integrate the rest of the step.
+    pub(crate) fn solve_toi(
+        &mut self,
+        sub_step: &TimeStep,
+        toi_a: usize,
+        toi_b: usize,
+        bodies: &mut Arena<Body>,
+        contacts: &Arena<Contact>,
+        fixtures: &Arena<Fixture>,
+    ) {
+        self.positions.clear();
+        self.velocities.clear();
+        for &bh in &self.bodies {
+            let b = &bodies[bh.0];
+            self.positions.push(Position {
+                c: b.sweep.c,
+                a: b.sweep.a,
+            });
+            self.velocities.push(Velocity {
+                v: b.linear_velocity,
+                w: b.angular_velocity,
+            });
+        }
+        self.solver
+            .init(sub_step, &self.contacts, contacts, bodies, fixtures);
+        for _ in 0..sub_step.position_iterations {
+            if self
+                .solver
+                .solve_toi_position_constraints(&mut self.positions, toi_a, toi_b)
+            {
+                break;
+            }
+        }
+        // Leap of faith: the corrected pose is the new safe start of the impact bodies' sweeps.
+        for i in [toi_a, toi_b] {
+            let b = &mut bodies[self.bodies[i].0];
+            b.sweep.c0 = self.positions[i].c;
+            b.sweep.a0 = self.positions[i].a;
+        }
+        // Warm-start impulses were applied by the discrete solve; TOI impulses are not stored
+        // (they can be large).
+        self.solver
+            .initialize_velocity_constraints(&self.positions, &self.velocities, contacts);
+        for _ in 0..sub_step.velocity_iterations {
+            self.solver.solve_velocity_constraints(&mut self.velocities);
+        }
+        let h = sub_step.dt;
+        for (i, &bh) in self.bodies.iter().enumerate() {
+            let (mut c, mut a) = (self.positions[i].c, self.positions[i].a);
+            let (mut v, mut w) = (self.velocities[i].v, self.velocities[i].w);
+            let translation = h * v;
+            if translation.dot(translation) > MAX_TRANSLATION * MAX_TRANSLATION {
+                v *= MAX_TRANSLATION / translation.length();
+            }
+            let rotation = h * w;
+            if rotation * rotation > MAX_ROTATION * MAX_ROTATION {
+                w *= MAX_ROTATION / rotation.abs();
+            }
+            c += h * v;
+            a += h * w;
+            self.positions[i] = Position { c, a };
+            self.velocities[i] = Velocity { v, w };
+            let b = &mut bodies[bh.0];
+            b.sweep.c = c;
+            b.sweep.a = a;
+            b.linear_velocity = v;
+            b.angular_velocity = w;
+            b.synchronize_transform();
         }
     }
 }

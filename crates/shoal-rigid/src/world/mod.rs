@@ -9,10 +9,9 @@
 //! calls always produces the same handles and the same numbers.
 //!
 //! # Continuous collision
-//! Box2D's `SolveTOI` (sub-stepping fast bodies to their time of impact) is not implemented:
-//! [`World::set_continuous`] is stored but has no effect, and bodies that move more than about
-//! their own size per step can tunnel through thin walls. The swimmer scenes move a few cm per
-//! step at most.
+//! With [`World::set_continuous`] on (the default), Box2D's `SolveTOI` runs after the discrete
+//! solve: a dynamic body cannot tunnel through static or kinematic bodies, and bullets not
+//! through dynamic ones either. Two non-bullet dynamic bodies rely on the discrete solver.
 
 mod arena;
 mod body_ops;
@@ -23,6 +22,7 @@ mod create;
 mod island;
 mod query;
 mod step;
+mod toi;
 
 pub use contact::{Contact, ContactInfo};
 
@@ -112,8 +112,8 @@ impl World {
     pub fn warm_starting(&self) -> bool {
         self.warm_starting
     }
-    /// Box2D's continuous-physics flag. Stored for parity only: time-of-impact sub-stepping is
-    /// not implemented (see the [module docs](self)).
+    /// Box2D's continuous physics (time-of-impact sub-steps after the discrete solve; default
+    /// on). See the [module docs](self).
     pub fn set_continuous(&mut self, flag: bool) {
         self.continuous = flag;
     }

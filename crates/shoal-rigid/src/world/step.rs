@@ -50,10 +50,14 @@ impl World {
     }
 
     /// Second half of a step: the island solve (which records each body's previous transform
-    /// first), proxy synchronisation and new contacts; then forces are cleared.
+    /// first), proxy synchronisation and new contacts, then continuous collision if enabled;
+    /// then forces are cleared.
     pub fn finish_step(&mut self, step: &TimeStep) {
         if step.dt > 0.0 {
             self.solve(step);
+            if self.continuous {
+                self.solve_toi(step);
+            }
             self.inv_dt0 = step.inv_dt;
         }
         if self.auto_clear_forces {
