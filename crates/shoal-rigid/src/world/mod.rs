@@ -1,6 +1,22 @@
 //! The rigid-body world (Box2D 2.3's `b2World`): arenas of bodies, fixtures, joints and
 //! contacts, and the step `Collide → Solve (islands) → SynchronizeFixtures → FindNewContacts`.
 //!
+//! ```
+//! use shoal_rigid::{BodyDef, FixtureDef, PolygonShape, Vec2, World};
+//!
+//! let mut world = World::new(Vec2::new(0.0, -10.0));
+//! let ground = world.create_body(&BodyDef::fixed(Vec2::new(0.0, -0.5)))?;
+//! world.create_fixture(ground, &FixtureDef::new(PolygonShape::new_box(5.0, 0.5)?))?;
+//! let crate_box = world.create_body(&BodyDef::dynamic(Vec2::new(0.0, 2.0)))?;
+//! world.create_fixture(crate_box, &FixtureDef::new(PolygonShape::new_box(0.5, 0.5)?).with_density(1.0))?;
+//! for _ in 0..120 {
+//!     world.step(1.0 / 60.0, 8, 3)?;
+//! }
+//! // Resting on the ground: centre 0.5 m up, plus the polygon skins less the allowed overlap.
+//! assert!((world.body(crate_box).position().y - 0.515).abs() < 0.01);
+//! # Ok::<(), shoal_rigid::RigidError>(())
+//! ```
+//!
 //! # Orders (they decide the floats)
 //! Box2D keeps bodies, joints and contacts in intrusive lists with the newest first, and the
 //! island solver visits them in list order. shoal keeps the same orders: bodies and joints are
