@@ -128,7 +128,7 @@ pub struct Fixture {
 impl Fixture {
     pub(crate) fn new(body: BodyHandle, def: &FixtureDef) -> Fixture {
         Fixture {
-            shape: def.shape.clone(),
+            shape: def.shape,
             body,
             filter: def.filter,
             is_sensor: def.is_sensor,

@@ -134,7 +134,10 @@ mod tests {
         for i in 0..64 {
             let phase = i as f32 * TAU / 64.0;
             // Same function written two ways: agreement to f32 rounding of ~10 operations.
-            assert!((half.value(phase) - phase.sin()).abs() < 1e-5, "phase {phase}");
+            assert!(
+                (half.value(phase) - phase.sin()).abs() < 1e-5,
+                "phase {phase}"
+            );
             assert!(fast.value(phase).abs() <= 1.0 + 1e-6);
         }
         assert!((fast.value(0.5 * PI) - 1.0).abs() < 1e-5);

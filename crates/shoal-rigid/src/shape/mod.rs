@@ -53,8 +53,8 @@ pub struct PointDistance {
     pub normal: Vec2,
 }
 
-/// A collision shape.
-#[derive(Clone, Debug, PartialEq)]
+/// A collision shape. `Copy`: every variant is stored inline, no heap.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shape {
     /// A solid circle.
     Circle(CircleShape),
