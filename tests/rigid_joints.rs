@@ -299,3 +299,62 @@ fn prismatic_block_slides_frictionlessly_down_an_incline() {
         assert!(b.angle().abs() < 1e-6, "step {n}: turned to {}", b.angle());
     }
 }
+
+#[test]
+fn rest_length_changed_every_step_drives_the_spring_as_its_discrete_dynamics_predict() {
+    // The swimmers set each distance joint's rest length every step through joint_mut. Two
+    // 1 kg discs (reduced mass 0.5 kg) on a 10 Hz, ζ = 0.5 spring with rest length
+    // r_n = 2 + 0.2 sin(2π 3 t_n): the separation must follow the backward-Euler recurrence of
+    // the soft joint with the rest length read at step n.
+    let mut world = World::new(Vec2::ZERO);
+    let mut disc = |x: f32| {
+        let h = world
+            .create_body(&BodyDef {
+                allow_sleep: false,
+                ..BodyDef::dynamic(Vec2::new(x, 0.0))
+            })
+            .unwrap();
+        let shape = CircleShape::new(Vec2::ZERO, 0.05).unwrap();
+        let density = 1.0 / (std::f32::consts::PI * 0.05 * 0.05);
+        world
+            .create_fixture(h, &FixtureDef::new(shape).with_density(density))
+            .unwrap();
+        h
+    };
+    let (a, b) = (disc(0.0), disc(2.0));
+    let mut def = DistanceJointDef::new(a, b);
+    def.length = 2.0;
+    def.frequency_hz = 10.0;
+    def.damping_ratio = 0.5;
+    let j = world.create_joint(&def.into()).unwrap();
+
+    let (ma, mb) = (world.body(a).mass() as f64, world.body(b).mass() as f64);
+    let k_inv = 1.0 / ma + 1.0 / mb;
+    let m = 1.0 / k_inv;
+    let (h, omega) = (DT as f64, 2.0 * std::f64::consts::PI * 10.0);
+    let (c, k) = (2.0 * m * 0.5 * omega, m * omega * omega);
+    let gamma = 1.0 / (h * (c + h * k));
+    let (mut s, mut u) = (2.0f64, 0.0f64);
+    let mut worst = 0.0f64;
+    for n in 0..2000 {
+        let rest = 2.0 + 0.2 * (2.0 * std::f32::consts::PI * 3.0 * n as f32 * DT).sin();
+        world
+            .joint_mut(j)
+            .as_distance_mut()
+            .unwrap()
+            .set_length(rest)
+            .unwrap();
+        world.step(DT, 8, 3).unwrap();
+        let lambda = -(u + (s - rest as f64) * h * k * gamma) / (k_inv + gamma);
+        u += k_inv * lambda;
+        s += h * u;
+        let ours = (world.body(b).position() - world.body(a).position()).length() as f64;
+        worst = worst.max((ours - s).abs());
+    }
+    // f32 positions near 1–2 m round at ~1.2e-7 m per step and the damped oscillator forgets
+    // errors within ~1/(ζω) = 32 ms; 5e-6 m is ~20 ulps.
+    assert!(
+        worst < 5e-6,
+        "separation strayed {worst:e} m from the recurrence"
+    );
+}
