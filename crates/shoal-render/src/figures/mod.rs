@@ -1,0 +1,1 @@
+//! The paper's figures, made from plain data (no physics types).
