@@ -5,8 +5,8 @@
 
 use glam::Vec2;
 use shoal_render::{
-    render, save_png, Camera, Circle, Frame, LineStyle, ParticleColouring, ParticleLayer, Polygon,
-    RenderStyle, Rgba, Segment, Trail,
+    render, save_png, Camera, Circle, Frame, LineStyle, ParticleColouring, Polygon, RenderStyle,
+    Rgba, Segment, Trail,
 };
 
 /// Side of the paper's triangular swimmer, m.
