@@ -1,1 +1,25 @@
-//! The paper's figures, made from plain data (no physics types).
+//! The paper's figures, made from plain data (no physics types): trajectories of many runs
+//! (Figs. 10-13), particle traces coloured by speed (Fig. 14), and frames of one stroke side
+//! by side (Fig. 15).
+
+mod colour_bar;
+mod plot;
+mod quarters;
+mod traces;
+mod trajectories;
+
+pub use colour_bar::{colour_bar_room, ColourBar};
+pub use quarters::{stance_frame, PanelFigure, StanceStyle};
+pub use traces::{ParticleTrace, TraceColouring, TraceFigure};
+pub use trajectories::{Run, TrajectoryFigure};
+
+use crate::camera::Projection;
+use tiny_skia::Pixmap;
+
+/// A finished figure: the image, and for each panel the map from metres to its pixels (so
+/// callers can annotate, and tests can check where things landed).
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub image: Pixmap,
+    pub panels: Vec<Projection>,
+}
