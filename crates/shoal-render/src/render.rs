@@ -252,5 +252,8 @@ fn draw_scale_bar(pixmap: &mut Pixmap, camera: &Camera, style: &RenderStyle) {
     );
     let text = format!("{} m", ticks::label(len_m, len_m));
     let ty = y - tick_h - font::text_height(s) as f32 - s as f32;
-    font::draw_text(pixmap, &text, pad + len_px * 0.5, ty, Align::Center, s, c);
+    // Centred over the bar, but never pushed off the image's left edge by a short bar.
+    let half_text = font::text_width(&text, s) as f32 * 0.5;
+    let tx = (pad + len_px * 0.5).max(pad + half_text);
+    font::draw_text(pixmap, &text, tx, ty, Align::Center, s, c);
 }

@@ -208,10 +208,13 @@ impl TraceFigure {
         area.draw_axes(&mut img, self.axis_colour, None, self.text_scale);
         if show_bar {
             if let TraceColouring::BySpeed { map, .. } = self.colouring {
-                let h = (area.px_max.y - area.px_min.y) * 0.6;
+                // Sized from the image, not the plot box, so a flat data box still gets a
+                // readable bar.
+                let h = self.pixels.1 as f32 * 0.5;
+                let mid = (area.px_min.y + area.px_max.y) * 0.5;
                 ColourBar {
                     x: area.px_max.x + 20.0 * self.text_scale as f32,
-                    y: area.px_min.y + (area.px_max.y - area.px_min.y - h) * 0.5,
+                    y: mid - h * 0.5,
                     width: bar_w,
                     height: h,
                     map,
