@@ -41,6 +41,7 @@ pub use error::RenderError;
 pub use frame::{Circle, Frame, LineStyle, ParticleLayer, Polygon, Segment, Trail};
 pub use output::{
     encode_mp4_with_ffmpeg, encode_mp4_with_ffmpeg_on_path, frame_path, save_png, GifWriter,
+    PngSequence,
 };
 pub use raster::pixel;
 pub use render::render;

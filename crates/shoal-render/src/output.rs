@@ -38,6 +38,56 @@ pub fn frame_path(dir: impl AsRef<Path>, index: usize) -> PathBuf {
 /// The ffmpeg input pattern matching [`frame_path`].
 const FRAME_PATTERN: &str = "frame_%06d.png";
 
+/// A numbered PNG sequence in one folder (`frame_000000.png`, ...), the input of
+/// [`encode_mp4_with_ffmpeg`]: write frames as a run goes, encode at the end.
+pub struct PngSequence {
+    dir: PathBuf,
+    next: usize,
+}
+
+impl PngSequence {
+    /// Use `dir` (created if missing) for a new sequence. Frames left there by an earlier
+    /// sequence are deleted, so a shorter run never picks up a longer run's tail.
+    pub fn create(dir: impl AsRef<Path>) -> Result<Self, RenderError> {
+        let dir = dir.as_ref().to_path_buf();
+        std::fs::create_dir_all(&dir).map_err(|e| RenderError::io(&dir, e))?;
+        for entry in std::fs::read_dir(&dir).map_err(|e| RenderError::io(&dir, e))? {
+            let path = entry.map_err(|e| RenderError::io(&dir, e))?.path();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if name.starts_with("frame_") && name.ends_with(".png") {
+                std::fs::remove_file(&path).map_err(|e| RenderError::io(&path, e))?;
+            }
+        }
+        Ok(PngSequence { dir, next: 0 })
+    }
+
+    /// Write the next frame; returns its path.
+    pub fn push(&mut self, pixmap: &Pixmap) -> Result<PathBuf, RenderError> {
+        let path = frame_path(&self.dir, self.next);
+        save_png(pixmap, &path)?;
+        self.next += 1;
+        Ok(path)
+    }
+
+    /// Frames written so far.
+    pub fn len(&self) -> usize {
+        self.next
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.next == 0
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// [`encode_mp4_with_ffmpeg`] on this sequence.
+    pub fn encode_mp4(&self, fps: f32, out: impl AsRef<Path>) -> Result<PathBuf, RenderError> {
+        encode_mp4_with_ffmpeg(&self.dir, fps, out)
+    }
+}
+
 /// An animated GIF written one frame at a time: memory stays at one frame's pixels however
 /// long the animation, since each frame is quantised and written as it arrives.
 ///

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use glam::Vec2;
 use shoal_render::{
     encode_mp4_with_ffmpeg_on_path, frame_path, pixel, render, save_png, Camera, Frame, GifWriter,
-    Overlay, ParticleLayer, Pixmap, RenderError, RenderStyle,
+    Overlay, ParticleLayer, Pixmap, PngSequence, RenderError, RenderStyle,
 };
 
 /// A fresh scratch folder under the target dir (no tempfile dependency needed).
@@ -109,4 +109,20 @@ fn ffmpeg_wants_frames_and_a_positive_rate() {
     let err =
         encode_mp4_with_ffmpeg_on_path(&OsString::new(), &dir, 0.0, dir.join("o.mp4")).unwrap_err();
     assert!(err.to_string().contains("fps"), "{err}");
+}
+
+#[test]
+fn png_sequence_numbers_frames_and_clears_stale_ones() {
+    let dir = scratch("png_sequence");
+    let mut seq = PngSequence::create(&dir).unwrap();
+    for k in 0..4 {
+        seq.push(&frame(k)).unwrap();
+    }
+    assert!(frame_path(&dir, 3).is_file());
+    // A new, shorter sequence in the same folder must not inherit frame 3.
+    let mut seq = PngSequence::create(&dir).unwrap();
+    seq.push(&frame(0)).unwrap();
+    assert_eq!(seq.len(), 1);
+    assert!(frame_path(&dir, 0).is_file());
+    assert!(!frame_path(&dir, 1).exists() && !frame_path(&dir, 3).exists());
 }
