@@ -2,7 +2,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::Vec2;
-use shoal_render::{render, Camera, Frame, Overlay, ParticleLayer, RenderStyle};
+use shoal_render::{render, Camera, Frame, GifWriter, Overlay, ParticleLayer, RenderStyle};
 
 /// A 20 m tank's worth of particles on a jittered lattice, with a swirl of velocities.
 fn scene(n_side: usize) -> Frame {
@@ -51,5 +51,19 @@ fn bench_render(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_render);
+/// Quantising and LZW-encoding one 1024x1024 frame into a streaming GIF.
+fn bench_gif(c: &mut Criterion) {
+    let frame = scene(158);
+    let camera = Camera::new(Vec2::ZERO, 20.0, (1024, 1024)).unwrap();
+    let img = render(&frame, &camera, &RenderStyle::default()).unwrap();
+    let path = std::env::temp_dir().join("shoal_render_bench.gif");
+    let mut gif = GifWriter::create(&path, 1024, 1024, 4).unwrap();
+    c.bench_function("gif_add_frame_1024", |b| {
+        b.iter(|| gif.add_frame(&img).unwrap())
+    });
+    drop(gif);
+    let _ = std::fs::remove_file(path);
+}
+
+criterion_group!(benches, bench_render, bench_gif);
 criterion_main!(benches);
