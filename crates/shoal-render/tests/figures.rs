@@ -217,3 +217,50 @@ fn stance_frame_has_dashed_start_solid_end_dotted_tracks() {
     assert!((heading.a - (b[0] + b[1] + b[2]) / 3.0).length() < 1e-6);
     assert_eq!(heading.b, b[0]);
 }
+
+#[test]
+fn paths_beyond_the_shown_bounds_are_clipped_to_the_plot_box() {
+    let fig = TrajectoryFigure {
+        bounds: Some(shoal_render::Aabb::new(Vec2::splat(-1.0), Vec2::splat(1.0))),
+        line_width_px: 3.0,
+        source: None,
+        ..TrajectoryFigure::default()
+    }
+    .draw(&[Run {
+        points: vec![Vec2::new(-5.0, 0.3), Vec2::new(5.0, 0.3)],
+        colour: Some(RUN),
+    }])
+    .unwrap();
+    let proj = &fig.panels[0];
+    assert_eq!(
+        px(&fig.image, proj, Vec2::new(0.5, 0.3)),
+        RUN,
+        "inside the box"
+    );
+    // Just outside the [-1, 1] box (~400 px/m: 40 px and 12 px out), still inside the image
+    // margins (left ~100 px, right 20 px).
+    for x in [-1.1, 1.03] {
+        assert_ne!(
+            px(&fig.image, proj, Vec2::new(x, 0.3)),
+            RUN,
+            "margin at x = {x}"
+        );
+    }
+}
+
+#[test]
+fn uniform_traces_use_the_given_colour() {
+    let c = Rgba::rgb(250, 120, 0);
+    let t = ParticleTrace {
+        positions: vec![Vec2::new(-1.0, 0.0), Vec2::new(1.0, 0.0)],
+        speeds: Vec::new(), // not needed without speed colouring
+    };
+    let fig = TraceFigure {
+        colouring: TraceColouring::Uniform(c),
+        line_width_px: 3.0,
+        ..TraceFigure::default()
+    }
+    .draw(&[t])
+    .unwrap();
+    assert_eq!(px(&fig.image, &fig.panels[0], Vec2::new(0.2, 0.0)), c);
+}

@@ -59,39 +59,45 @@ impl PlotArea {
         })
     }
 
-    /// Box outline, ticks every round step on both axes (same step, as the scale is equal),
-    /// tick labels, optional light grid, and axis titles "x (m)" / "y (m)".
-    pub fn draw_axes(&self, pixmap: &mut Pixmap, colour: Rgba, grid: Option<Rgba>, scale: u32) {
-        let s = scale as f32;
-        let span = self.data.size().max_element();
-        let step = ticks::nice_step(span, 6);
-        let tick_len = 4.0 * s;
+    /// Tick step and tick positions on x and y (one step for both: the scale is equal).
+    fn ticks(&self) -> (f32, Vec<f32>, Vec<f32>) {
+        let step = ticks::nice_step(self.data.size().max_element(), 6);
         let xs = ticks::ticks(self.data.min.x, self.data.max.x, step);
         let ys = ticks::ticks(self.data.min.y, self.data.max.y, step);
-        if let Some(g) = grid {
-            for &x in &xs {
-                let px = self.proj.to_pixel(Vec2::new(x, 0.0)).x;
-                raster::rect(
-                    pixmap,
-                    px.round() - 0.5,
-                    self.px_min.y,
-                    1.0,
-                    self.px_max.y - self.px_min.y,
-                    g,
-                );
-            }
-            for &y in &ys {
-                let py = self.proj.to_pixel(Vec2::new(0.0, y)).y;
-                raster::rect(
-                    pixmap,
-                    self.px_min.x,
-                    py.round() - 0.5,
-                    self.px_max.x - self.px_min.x,
-                    1.0,
-                    g,
-                );
-            }
+        (step, xs, ys)
+    }
+
+    /// One-pixel grid lines at the ticks, inside the plot box.
+    pub fn draw_grid(&self, pixmap: &mut Pixmap, colour: Rgba) {
+        let (_, xs, ys) = self.ticks();
+        let (a, b) = (self.px_min, self.px_max);
+        for &x in &xs {
+            let px = self.proj.to_pixel(Vec2::new(x, 0.0)).x;
+            raster::rect(pixmap, px.round() - 0.5, a.y, 1.0, b.y - a.y, colour);
         }
+        for &y in &ys {
+            let py = self.proj.to_pixel(Vec2::new(0.0, y)).y;
+            raster::rect(pixmap, a.x, py.round() - 0.5, b.x - a.x, 1.0, colour);
+        }
+    }
+
+    /// Repaint everything outside the plot box: a cheap clip for data drawn beyond the
+    /// shown bounds, done before the axes and labels go on.
+    pub fn clear_margins(&self, pixmap: &mut Pixmap, background: Rgba) {
+        let (w, h) = (pixmap.width() as f32, pixmap.height() as f32);
+        let (a, b) = (self.px_min, self.px_max);
+        raster::rect(pixmap, 0.0, 0.0, w, a.y, background);
+        raster::rect(pixmap, 0.0, b.y, w, h - b.y, background);
+        raster::rect(pixmap, 0.0, a.y, a.x, b.y - a.y, background);
+        raster::rect(pixmap, b.x, a.y, w - b.x, b.y - a.y, background);
+    }
+
+    /// Box outline, ticks every round step on both axes, tick labels, and axis titles
+    /// "x (m)" / "y (m)".
+    pub fn draw_axes(&self, pixmap: &mut Pixmap, colour: Rgba, scale: u32) {
+        let s = scale as f32;
+        let tick_len = 4.0 * s;
+        let (step, xs, ys) = self.ticks();
         let (a, b) = (self.px_min, self.px_max);
         let lw = s.max(1.0);
         raster::rect(pixmap, a.x - lw, a.y - lw, b.x - a.x + 2.0 * lw, lw, colour);

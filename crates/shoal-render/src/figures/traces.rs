@@ -205,7 +205,8 @@ impl TraceFigure {
             };
             draw_frame(&mut img, &bodies, &area.proj, &style);
         }
-        area.draw_axes(&mut img, self.axis_colour, None, self.text_scale);
+        area.clear_margins(&mut img, self.background);
+        area.draw_axes(&mut img, self.axis_colour, self.text_scale);
         if show_bar {
             if let TraceColouring::BySpeed { map, .. } = self.colouring {
                 // Sized from the image, not the plot box, so a flat data box still gets a

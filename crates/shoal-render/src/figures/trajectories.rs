@@ -113,7 +113,9 @@ impl TrajectoryFigure {
         let margins = axis_margins(self.text_scale, 0.0, self.title.is_some());
         let area = PlotArea::fit(data, self.pixels, margins)?;
         let mut img = raster::canvas(self.pixels.0, self.pixels.1, self.background)?;
-        area.draw_axes(&mut img, self.axis_colour, self.grid, self.text_scale);
+        if let Some(g) = self.grid {
+            area.draw_grid(&mut img, g);
+        }
 
         let palette = categorical(runs.len());
         let mut pts = Vec::new();
@@ -152,6 +154,8 @@ impl TrajectoryFigure {
             raster::circle(&mut img, q, r, None, Some((c, (r * 0.3).max(1.5))), true);
             raster::circle(&mut img, q, (r * 0.3).max(1.5), Some(c), None, true);
         }
+        area.clear_margins(&mut img, self.background);
+        area.draw_axes(&mut img, self.axis_colour, self.text_scale);
         if let Some(t) = &self.title {
             let y = 4.0 * self.text_scale as f32;
             let x = self.pixels.0 as f32 * 0.5;
