@@ -126,3 +126,28 @@ fn png_sequence_numbers_frames_and_clears_stale_ones() {
     assert!(frame_path(&dir, 0).is_file());
     assert!(!frame_path(&dir, 1).exists() && !frame_path(&dir, 3).exists());
 }
+
+#[test]
+fn gif_frame_keeps_the_rendered_colours() {
+    let dir = scratch("gif_colours");
+    let path = dir.join("one.gif");
+    let img = frame(2);
+    let mut gif = GifWriter::create(&path, 60, 40, 4).unwrap();
+    gif.set_quantizer_speed(1).unwrap();
+    gif.add_frame(&img).unwrap();
+    gif.finish().unwrap();
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts.read_info(std::fs::File::open(&path).unwrap()).unwrap();
+    let f = dec.read_next_frame().unwrap().unwrap();
+    // The particle sits at world (0, 0) = pixel (30, 20); background at the corner.
+    for (x, y) in [(30u32, 20u32), (2, 2)] {
+        let want = pixel(&img, x, y).unwrap();
+        let k = ((y * 60 + x) * 4) as usize;
+        let got = shoal_render::Rgba::new(f.buffer[k], f.buffer[k + 1], f.buffer[k + 2], 255);
+        // A 60x40 frame has well under 256 colours, so the palette is exact up to
+        // NeuQuant's rounding: 12 summed levels is a loose bound that still catches swapped
+        // channels or premultiplied output.
+        assert!(got.distance(want) <= 12, "({x}, {y}): {got:?} vs {want:?}");
+    }
+}

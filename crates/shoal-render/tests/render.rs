@@ -257,3 +257,33 @@ fn non_finite_and_off_screen_particles_are_skipped() {
         "edge particle's visible part"
     );
 }
+
+#[test]
+fn group_colouring_cycles_the_palette() {
+    let frame = Frame {
+        particles: ParticleLayer {
+            positions: vec![
+                Vec2::new(-2.0, 0.0),
+                Vec2::new(0.0, 0.0),
+                Vec2::new(2.0, 0.0),
+            ],
+            groups: vec![0, 1, 2],
+            radius: 0.2,
+            ..ParticleLayer::default()
+        },
+        ..Frame::default()
+    };
+    let style = RenderStyle {
+        colouring: ParticleColouring::ByGroup,
+        group_palette: vec![Rgba::rgb(255, 0, 0), Rgba::rgb(0, 0, 255)],
+        ..plain_style()
+    };
+    let img = render(&frame, &camera(), &style).unwrap();
+    assert_eq!(px(&img, Vec2::new(-2.0, 0.0)), Rgba::rgb(255, 0, 0));
+    assert_eq!(px(&img, Vec2::new(0.0, 0.0)), Rgba::rgb(0, 0, 255));
+    assert_eq!(
+        px(&img, Vec2::new(2.0, 0.0)),
+        Rgba::rgb(255, 0, 0),
+        "group 2 wraps to 0"
+    );
+}
