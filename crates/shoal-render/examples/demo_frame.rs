@@ -48,14 +48,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let d = (nodes[j] - nodes[i]).normalize();
         frame.polygons.push(scale(nodes[i], d));
         frame.polygons.push(scale(nodes[j], -d));
-        frame.segments.push(Segment {
-            a: nodes[i],
-            b: nodes[j],
-            colour: Rgba::rgb(240, 90, 60),
-            width_px: 1.5,
-            style: LineStyle::Dashed,
-        });
     }
+    // The back spring (passive distance joint) as a thin dashed line inside the body.
+    frame.segments.push(Segment {
+        a: nodes[1] + (nodes[0] - nodes[1]) * 0.1,
+        b: nodes[2] + (nodes[0] - nodes[2]) * 0.1,
+        colour: Rgba::rgb(240, 90, 60),
+        width_px: 1.0,
+        style: LineStyle::Dashed,
+    });
     for &n in &nodes {
         frame.circles.push(Circle {
             center: n,
@@ -64,18 +65,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             stroke: Some(Rgba::BLACK),
         });
     }
-    // A curving centre-of-mass track behind the swimmer.
-    frame.trails.push(Trail {
-        points: (0..60)
-            .map(|k| {
-                let s = k as f32 * 0.05;
-                centroid - dir(heading) * s * 1.5 + dir(heading).perp() * (s * s * 0.2)
-            })
-            .collect(),
-        colour: Rgba::rgb(255, 255, 255),
-        width_px: 2.0,
-        style: LineStyle::Solid,
-    });
+    // Curving tracks behind the swimmer, as the paper's Fig. 3: centre of mass (white) and
+    // front node (grey).
+    for (start, colour) in [
+        (centroid, Rgba::WHITE),
+        (nodes[0], Rgba::rgb(170, 170, 170)),
+    ] {
+        frame.trails.push(Trail {
+            points: (0..60)
+                .map(|k| {
+                    let s = k as f32 * 0.05;
+                    start - dir(heading) * s * 1.5 + dir(heading).perp() * (s * s * 0.2)
+                })
+                .collect(),
+            colour,
+            width_px: 2.0,
+            style: LineStyle::Solid,
+        });
+    }
 
     // Particles on a lattice in a 7 m box, skipping those inside a scale; a vortex pair
     // gives a spread of speeds for the colour map.
