@@ -1,0 +1,161 @@
+//! Particle–body interaction: liquidfun's `UpdateBodyContacts` (§5) and the anti-tunnelling
+//! `SolveCollision` (§7).
+
+use crate::bodies::FluidBodies;
+use crate::config::StepConsts;
+use crate::grid::Grid;
+use crate::storage::Particles;
+use glam::Vec2;
+use shoal_rigid::math::cross;
+use shoal_rigid::settings::LINEAR_SLOP;
+use shoal_rigid::shape::RayCastInput;
+use shoal_rigid::{Aabb, Shape};
+
+/// A particle touching a fixture.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyContact {
+    /// Slot of the particle.
+    pub particle: u32,
+    /// Index of the body in the [`FluidBodies`] snapshot.
+    pub body: u32,
+    /// Index of the fixture in the snapshot.
+    pub fixture: u32,
+    /// `1 - distance/d`; above 1 inside polygons.
+    pub weight: f32,
+    /// Unit normal from the particle towards the body.
+    pub normal: Vec2,
+    /// Effective mass of the pair along the normal, kg.
+    pub mass: f32,
+}
+
+/// Box of all particle centres (liquidfun's `ComputeAABB` before its expansion).
+pub(crate) fn particle_bounds(pos: &[Vec2]) -> Aabb {
+    let mut lo = Vec2::splat(f32::MAX);
+    let mut hi = Vec2::splat(-f32::MAX);
+    for &p in pos {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    Aabb::new(lo, hi)
+}
+
+/// Rebuilds `out` from scratch: per fixture (snapshot order), per particle in key order.
+pub(crate) fn update_body_contacts(
+    parts: &Particles,
+    grid: &Grid,
+    bodies: &FluidBodies,
+    k: &StepConsts,
+    out: &mut Vec<BodyContact>,
+) {
+    out.clear();
+    if bodies.fixtures().is_empty() {
+        return;
+    }
+    let query = particle_bounds(&parts.pos).expanded(k.diameter);
+    for (fi, fixture) in bodies.fixtures().iter().enumerate() {
+        if !fixture.fat_aabb().overlaps(&query) {
+            continue;
+        }
+        let body = &bodies.bodies()[fixture.body as usize];
+        let aabb = fixture.aabb();
+        grid.for_each_in_box(aabb.lower, aabb.upper, k.inv_diameter, |a| {
+            let ap = parts.pos[a];
+            let pd = fixture.shape.compute_distance(&body.transform, ap);
+            if pd.distance < k.diameter {
+                let n = pd.normal;
+                let rpn = cross(ap - body.world_center, n);
+                let inv_m = k.particle_inv_mass + body.inv_mass + body.inv_inertia * rpn * rpn;
+                out.push(BodyContact {
+                    particle: a as u32,
+                    body: fixture.body,
+                    fixture: fi as u32,
+                    weight: 1.0 - pd.distance * k.inv_diameter,
+                    normal: -n,
+                    mass: if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 },
+                });
+            }
+        });
+    }
+}
+
+/// liquidfun's `SolveCollision`: a particle whose step would cross a fixture surface is stopped
+/// `b2_linearSlop` in front of it, and the removed velocity is parked in its force buffer (it
+/// comes back at the next sub-step's `SolveForce`; bodies receive nothing).
+pub(crate) fn solve_collision(
+    parts: &mut Particles,
+    grid: &Grid,
+    bodies: &FluidBodies,
+    k: &StepConsts,
+    first_iteration: bool,
+) {
+    if bodies.fixtures().is_empty() || parts.len() == 0 {
+        return;
+    }
+    let mut lo = Vec2::splat(f32::MAX);
+    let mut hi = Vec2::splat(-f32::MAX);
+    for (&p1, &v) in parts.pos.iter().zip(&parts.vel) {
+        let p2 = p1 + k.dt * v;
+        lo = lo.min(p1.min(p2));
+        hi = hi.max(p1.max(p2));
+    }
+    let query = Aabb::new(lo, hi);
+    let particle_mass = k.particle_mass;
+    for fixture in bodies.fixtures() {
+        if !fixture.fat_aabb().overlaps(&query) {
+            continue;
+        }
+        let body = &bodies.bodies()[fixture.body as usize];
+        let aabb = fixture.aabb();
+        let (pos, vel, force) = (&parts.pos, &mut parts.vel, &mut parts.force);
+        let mut any_force = false;
+        grid.for_each_in_box(aabb.lower, aabb.upper, k.inv_diameter, |a| {
+            let ap = pos[a];
+            let av = vel[a];
+            // Even for a resting body liquidfun maps the point through xf0⁻¹ and xf, which
+            // rounds; doing the same keeps wall clamps bit-faithful.
+            let p1 = if first_iteration {
+                carried_start(&fixture.shape, body, ap)
+            } else {
+                ap
+            };
+            let input = RayCastInput {
+                p1,
+                p2: ap + k.dt * av,
+                max_fraction: 1.0,
+            };
+            if let Some(hit) = fixture.shape.ray_cast(&input, &body.transform) {
+                let n = hit.normal;
+                let t = hit.fraction;
+                let p = (1.0 - t) * input.p1 + t * input.p2 + LINEAR_SLOP * n;
+                let v = k.inv_dt * (p - ap);
+                vel[a] = v;
+                let f = k.inv_dt * particle_mass * (av - v);
+                if f.x != 0.0 || f.y != 0.0 {
+                    force[a] += f;
+                    any_force = true;
+                }
+            }
+        });
+        if any_force && !parts.has_force {
+            // liquidfun zeroes the force buffer when the first force of a step arrives; ours is
+            // kept zero after SolveForce, so only the flag changes.
+            parts.has_force = true;
+        }
+    }
+}
+
+/// Ray start on the first sub-step: the particle carried along with the body's motion over the
+/// previous step (circles re-rotate about their centre of mass, as liquidfun does).
+fn carried_start(shape: &Shape, body: &crate::bodies::FluidBody, ap: Vec2) -> Vec2 {
+    let xf0 = &body.previous_transform;
+    let xf = &body.transform;
+    let mut p1 = xf0.apply_inv(ap);
+    if let Shape::Circle(_) = shape {
+        let local_center = xf.apply_inv(body.world_center);
+        p1 -= local_center;
+        p1 = xf0.q.apply(p1);
+        p1 = xf.q.apply_inv(p1);
+        p1 += local_center;
+    }
+    xf.apply(p1)
+}

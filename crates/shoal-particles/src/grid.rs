@@ -1,0 +1,299 @@
+//! Neighbour search: liquidfun's sorted row-major cell keys, widened to 64 bits.
+//!
+//! A key holds the row (`floor(y/d)`) in its high 32 bits and `x` in fixed point with 1/256 d
+//! resolution in its low 32 bits, both offset by 2³¹. Inside liquidfun's ±2048 d window the
+//! fields are computed with liquidfun's exact float expressions, so the sort order (hence the
+//! contact order the Gauss–Seidel stages depend on) is liquidfun's; outside it the same layout
+//! keeps working (10 km from the origin is 40,000 d), where liquidfun's 32-bit tags wrap.
+
+use crate::math::inv_sqrt;
+use glam::Vec2;
+use rayon::prelude::*;
+
+/// Rows of the grid per strip of the parallel solver. Fixed, so the strips (and the results)
+/// do not depend on the number of threads.
+pub const STRIP_ROWS: i64 = 4;
+
+const X_SCALE: f32 = 256.0;
+const FIELD_BIAS: i64 = 1 << 31;
+/// Key offset of the neighbour one diameter to the right (liquidfun's `rightTag`).
+const RIGHT: u64 = 256;
+/// Key offset of the next row, one diameter to the left.
+const BOTTOM_LEFT: u64 = (1 << 32) - 256;
+/// Key offset of the next row, one diameter to the right.
+const BOTTOM_RIGHT: u64 = (1 << 32) + 256;
+
+/// A particle–particle contact. `a` precedes `b` in key order; `normal` points from `a` to `b`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contact {
+    /// Slot of the first particle.
+    pub a: u32,
+    /// Slot of the second particle.
+    pub b: u32,
+    /// `1 - distance/d`, with liquidfun's fast inverse square root.
+    pub weight: f32,
+    /// `(p_b - p_a) · b2InvSqrt(|p_b - p_a|²)` (not exactly unit length; zero for twins).
+    pub normal: Vec2,
+}
+
+/// Row of a scaled coordinate (`y/d`), as liquidfun's `(uint32)(y + 2048)` inside its window.
+#[inline]
+fn row_field(y: f32) -> i64 {
+    if y.abs() < 2047.0 {
+        (y + 2048.0) as i64 - 2048
+    } else {
+        y.floor() as i64
+    }
+}
+
+/// Fixed-point x of a scaled coordinate (`x/d`), as liquidfun's `(uint32)(256 x + 524288)`.
+#[inline]
+fn x_field(x: f32) -> i64 {
+    let sx = X_SCALE * x;
+    if sx.abs() < 524_000.0 {
+        (sx + 524_288.0) as i64 - 524_288
+    } else {
+        sx.floor() as i64
+    }
+}
+
+/// Key of a point given in diameters.
+#[inline]
+pub(crate) fn key_of_scaled(x: f32, y: f32) -> u64 {
+    let row = (row_field(y) + FIELD_BIAS) as u64;
+    let xf = (x_field(x) + FIELD_BIAS) as u64;
+    (row << 32) | (xf & 0xffff_ffff)
+}
+
+#[inline]
+fn key_row(key: u64) -> i64 {
+    (key >> 32) as i64 - FIELD_BIAS
+}
+
+/// The sorted keys of the current step, the strips and the contact lists.
+#[derive(Default)]
+pub(crate) struct Grid {
+    /// Key of each slot, ascending (valid after [`Grid::sort`] and the matching permutation).
+    pub keys: Vec<u64>,
+    /// `(key, old slot)` pairs being sorted.
+    order: Vec<(u64, u32)>,
+    /// Old slot of each new slot.
+    pub perm: Vec<u32>,
+    /// Slot where each strip starts; the last entry is the particle count.
+    pub strip_bounds: Vec<u32>,
+    /// Contacts found from the particles of each strip, in liquidfun order.
+    pub strip_contacts: Vec<Vec<Contact>>,
+}
+
+impl Grid {
+    /// Computes keys of live particles and sorts them. Ties are broken by the previous slot,
+    /// i.e. a stable sort of the previous order (liquidfun keeps proxies in their last sorted
+    /// order too, but its `std::sort` is unstable, so tie order can differ from it).
+    ///
+    /// With `liquidfun_ties`, the sort is libstdc++'s introsort on the key alone, so ties land
+    /// where liquidfun puts them.
+    pub fn sort(
+        &mut self,
+        pos: &[Vec2],
+        zombie: &[bool],
+        inv_d: f32,
+        parallel: bool,
+        liquidfun_ties: bool,
+    ) {
+        self.order.clear();
+        let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
+        if zombie.iter().any(|&z| z) {
+            self.order
+                .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
+        } else if parallel {
+            self.order.par_extend(pos.par_iter().enumerate().map(key));
+        } else {
+            self.order.extend(pos.iter().enumerate().map(key));
+        }
+        if liquidfun_ties {
+            crate::introsort::std_sort(&mut self.order);
+        } else if parallel {
+            self.order.par_sort_unstable();
+        } else {
+            self.order.sort_unstable();
+        }
+        self.perm.clear();
+        self.perm.extend(self.order.iter().map(|&(_, i)| i));
+        self.keys.clear();
+        self.keys.extend(self.order.iter().map(|&(k, _)| k));
+    }
+
+    /// Cuts the sorted slots into strips of [`STRIP_ROWS`] rows.
+    pub fn build_strips(&mut self) {
+        self.strip_bounds.clear();
+        let n = self.keys.len();
+        if n == 0 {
+            self.strip_bounds.push(0);
+            return;
+        }
+        let row0 = key_row(self.keys[0]);
+        let mut start = 0usize;
+        let mut strip = 0i64;
+        while start < n {
+            self.strip_bounds.push(start as u32);
+            strip += 1;
+            let next_row = row0 + strip * STRIP_ROWS;
+            let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
+            start += self.keys[start..].partition_point(|&k| k < next_key);
+        }
+        self.strip_bounds.push(n as u32);
+        let strips = self.strip_bounds.len() - 1;
+        if self.strip_contacts.len() < strips {
+            self.strip_contacts.resize_with(strips, Vec::new);
+        }
+    }
+
+    pub fn strip_count(&self) -> usize {
+        self.strip_bounds.len() - 1
+    }
+
+    /// Contacts of the current strips, in liquidfun's order.
+    pub fn contacts(&self) -> impl Iterator<Item = &Contact> {
+        self.strip_contacts[..self.strip_count()].iter().flatten()
+    }
+
+    pub fn contact_count(&self) -> usize {
+        self.strip_contacts[..self.strip_count()]
+            .iter()
+            .map(Vec::len)
+            .sum()
+    }
+
+    /// liquidfun's `FindContacts` over every strip (in parallel if asked: each strip writes
+    /// its own list, so the concatenated list is the same either way).
+    pub fn find_contacts(&mut self, pos: &[Vec2], inv_d: f32, sq_d: f32, parallel: bool) {
+        let strips = self.strip_count();
+        let keys = &self.keys;
+        let bounds = &self.strip_bounds;
+        let work = |(s, out): (usize, &mut Vec<Contact>)| {
+            out.clear();
+            find_range(
+                keys,
+                pos,
+                bounds[s] as usize,
+                bounds[s + 1] as usize,
+                inv_d,
+                sq_d,
+                out,
+            );
+        };
+        let lists = &mut self.strip_contacts[..strips];
+        if parallel {
+            lists.par_iter_mut().enumerate().for_each(work);
+        } else {
+            lists.iter_mut().enumerate().for_each(work);
+        }
+    }
+
+    /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
+    /// window of the box `[lower, upper]` (grown by one diameter), in key order. Each row is
+    /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
+    pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, mut f: impl FnMut(usize)) {
+        if self.keys.is_empty() {
+            return;
+        }
+        let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
+        let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
+        let (row_lo, row_hi) = (row_field(ly), row_field(uy));
+        let (x_lo, x_hi) = (x_field(lx) + FIELD_BIAS, x_field(ux) + FIELD_BIAS);
+        let first_row = key_row(self.keys[0]).max(row_lo);
+        let last_row = key_row(*self.keys.last().unwrap()).min(row_hi);
+        let mut start = 0usize;
+        for row in first_row..=last_row {
+            let base = ((row + FIELD_BIAS) as u64) << 32;
+            let lo_key = base | (x_lo as u64 & 0xffff_ffff);
+            let hi_key = base | (x_hi as u64 & 0xffff_ffff);
+            start += self.keys[start..].partition_point(|&k| k < lo_key);
+            let mut i = start;
+            while i < self.keys.len() && self.keys[i] <= hi_key {
+                f(i);
+                i += 1;
+            }
+            start = i;
+        }
+    }
+}
+
+/// liquidfun's `AddContact` test and record.
+#[inline(always)]
+fn add_contact(pos: &[Vec2], a: usize, b: usize, inv_d: f32, sq_d: f32, out: &mut Vec<Contact>) {
+    let d = pos[b] - pos[a];
+    let q = d.x * d.x + d.y * d.y;
+    if q < sq_d {
+        let inv = inv_sqrt(q);
+        out.push(Contact {
+            a: a as u32,
+            b: b as u32,
+            weight: 1.0 - q * inv * inv_d,
+            normal: inv * d,
+        });
+    }
+}
+
+/// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
+/// neighbours in the next row between one diameter left and right.
+fn find_range(
+    keys: &[u64],
+    pos: &[Vec2],
+    start: usize,
+    end: usize,
+    inv_d: f32,
+    sq_d: f32,
+    out: &mut Vec<Contact>,
+) {
+    let n = keys.len();
+    if start >= end {
+        return;
+    }
+    let mut c = keys.partition_point(|&k| k < keys[start] + BOTTOM_LEFT);
+    for a in start..end {
+        let ka = keys[a];
+        let right = ka + RIGHT;
+        let mut b = a + 1;
+        while b < n && keys[b] <= right {
+            add_contact(pos, a, b, inv_d, sq_d, out);
+            b += 1;
+        }
+        let bottom_left = ka + BOTTOM_LEFT;
+        while c < n && keys[c] < bottom_left {
+            c += 1;
+        }
+        let bottom_right = ka + BOTTOM_RIGHT;
+        let mut b = c;
+        while b < n && keys[b] <= bottom_right {
+            add_contact(pos, a, b, inv_d, sq_d, out);
+            b += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_matches_liquidfun_tag_order_inside_window() {
+        // liquidfun: tag = ((y + 2048) as u32) << 20 + (256 x + 524288) as u32.
+        let tag = |x: f32, y: f32| (((y + 2048.0) as u32) << 20) + ((256.0 * x + 524288.0) as u32);
+        let pts = [
+            (0.3f32, 0.2f32),
+            (-1.7, 0.2),
+            (5.0, -3.9),
+            (-0.001, -0.001),
+            (7.99, 3.0),
+        ];
+        for &(x1, y1) in &pts {
+            for &(x2, y2) in &pts {
+                assert_eq!(
+                    tag(x1, y1).cmp(&tag(x2, y2)),
+                    key_of_scaled(x1, y1).cmp(&key_of_scaled(x2, y2))
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,100 @@
+//! Particle groups: liquidfun's lattice fill of a shape (ALGORITHM.md §8).
+
+use crate::config::PARTICLE_STRIDE;
+use crate::error::{check_finite, check_finite_vec, check_non_negative, invalid};
+use crate::ParticleResult;
+use glam::Vec2;
+use shoal_rigid::{Shape, Transform};
+
+/// Identifier of a group (liquidfun's `b2ParticleGroup`), stored per particle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroupId(pub u32);
+
+/// A filled group of water particles (liquidfun's `b2ParticleGroupDef`, water only).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParticleGroupDef {
+    /// The shape to fill, in the group's frame: a circle or a convex polygon.
+    pub shape: Shape,
+    /// Group origin, world frame, m.
+    pub position: Vec2,
+    /// Group rotation, rad.
+    pub angle: f32,
+    /// Initial velocity of the group origin, m/s.
+    pub linear_velocity: Vec2,
+    /// Initial angular velocity about the group origin, rad/s.
+    pub angular_velocity: f32,
+    /// Colour or tag given to every particle.
+    pub color: u32,
+    /// Lattice spacing, m; 0 = liquidfun's default `0.75 · d`.
+    pub stride: f32,
+}
+
+impl ParticleGroupDef {
+    /// A group filling `shape` centred at `position`, at rest, default stride.
+    pub fn new(shape: impl Into<Shape>, position: Vec2) -> ParticleGroupDef {
+        ParticleGroupDef {
+            shape: shape.into(),
+            position,
+            angle: 0.0,
+            linear_velocity: Vec2::ZERO,
+            angular_velocity: 0.0,
+            color: 0,
+            stride: 0.0,
+        }
+    }
+
+    pub(crate) fn validate(&self) -> ParticleResult<()> {
+        if let Shape::Edge(_) = self.shape {
+            return Err(invalid(
+                "ParticleGroupDef.shape",
+                "Edge",
+                "only circles and polygons can be filled",
+            ));
+        }
+        // Shapes were validated when built; only guard against non-finite numbers here
+        // (`Shape::validate` rejects boxes whose vertex order differs from the hull's).
+        let aabb = self.shape.compute_aabb(&Transform::IDENTITY);
+        if !(aabb.lower.is_finite() && aabb.upper.is_finite()) {
+            return Err(invalid(
+                "ParticleGroupDef.shape",
+                &self.shape,
+                "shape must be finite",
+            ));
+        }
+        check_finite_vec("ParticleGroupDef.position", self.position)?;
+        check_finite("ParticleGroupDef.angle", self.angle)?;
+        check_finite_vec("ParticleGroupDef.linear_velocity", self.linear_velocity)?;
+        check_finite("ParticleGroupDef.angular_velocity", self.angular_velocity)?;
+        check_non_negative("ParticleGroupDef.stride", self.stride)?;
+        Ok(())
+    }
+
+    /// Calls `f(position, velocity)` for each lattice point, in liquidfun's order: rows from the
+    /// bottom, points aligned to multiples of the stride in the shape's frame, coordinates
+    /// accumulated in float, box including the polygon skin, boundary points kept.
+    pub(crate) fn for_each_point(&self, diameter: f32, mut f: impl FnMut(Vec2, Vec2)) {
+        let stride = if self.stride > 0.0 {
+            self.stride
+        } else {
+            PARTICLE_STRIDE * diameter
+        };
+        let identity = Transform::IDENTITY;
+        let xf = Transform::new(self.position, self.angle);
+        let aabb = self.shape.compute_aabb(&identity);
+        let mut y = (aabb.lower.y / stride).floor() * stride;
+        while y < aabb.upper.y {
+            let mut x = (aabb.lower.x / stride).floor() * stride;
+            while x < aabb.upper.x {
+                let p = Vec2::new(x, y);
+                if self.shape.test_point(&identity, p) {
+                    let world = xf.apply(p);
+                    let r = world - self.position;
+                    let v = self.linear_velocity + self.angular_velocity * Vec2::new(-r.y, r.x);
+                    f(world, v);
+                }
+                x += stride;
+            }
+            y += stride;
+        }
+    }
+}

@@ -1,0 +1,194 @@
+//! The velocity stages of one sub-step for plain water, in liquidfun's order (ALGORITHM.md §2,
+//! §4, §6): weights, pending force, gravity, pressure, damping, velocity limit, integration.
+
+use crate::bodies::FluidBody;
+use crate::config::{SolverMode, StepConsts, MIN_PARTICLE_WEIGHT};
+use crate::coupling::BodyContact;
+use crate::grid::{Contact, Grid};
+use crate::storage::Particles;
+use crate::strips::for_parity;
+use glam::Vec2;
+use rayon::prelude::*;
+
+/// Runs `f` over each particle contact: in list order (liquidfun) or strip-parallel.
+fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], f: F)
+where
+    T: Send,
+    F: Fn(&Contact, usize, &mut [T]) + Sync,
+{
+    let strips = grid.strip_count();
+    match mode {
+        SolverMode::LiquidfunOrder => {
+            for list in &grid.strip_contacts[..strips] {
+                for c in list {
+                    f(c, 0, data);
+                }
+            }
+        }
+        SolverMode::Parallel => {
+            let lists = &grid.strip_contacts;
+            let job = |s: usize, offset: usize, piece: &mut [T]| {
+                for c in &lists[s] {
+                    f(c, offset, piece);
+                }
+            };
+            for parity in 0..2 {
+                for_parity(data, &grid.strip_bounds, parity, &job);
+            }
+        }
+    }
+}
+
+/// Per-particle loop, parallel in the parallel mode (order-independent).
+fn each_particle<A: Send, B: Sync>(
+    mode: SolverMode,
+    a: &mut [A],
+    b: &[B],
+    f: impl Fn(&mut A, &B) + Sync + Send,
+) {
+    match mode {
+        SolverMode::LiquidfunOrder => a.iter_mut().zip(b).for_each(|(x, y)| f(x, y)),
+        SolverMode::Parallel => a
+            .par_iter_mut()
+            .with_min_len(1024)
+            .zip(b.par_iter())
+            .for_each(|(x, y)| f(x, y)),
+    }
+}
+
+/// `ComputeWeight`: body-contact weights first, then both ends of every particle contact.
+pub(crate) fn compute_weight(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    mode: SolverMode,
+) {
+    parts.weight.fill(0.0);
+    for bc in bcs {
+        parts.weight[bc.particle as usize] += bc.weight;
+    }
+    contact_pass(grid, mode, &mut parts.weight, |c, off, w| {
+        w[c.a as usize - off] += c.weight;
+        w[c.b as usize - off] += c.weight;
+    });
+}
+
+/// `SolveForce`: the pending force (user forces and `SolveCollision`'s parked velocity).
+pub(crate) fn solve_force(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    if !parts.has_force {
+        return;
+    }
+    let velocity_per_force = k.dt * k.particle_inv_mass;
+    let (vel, force) = (&mut parts.vel, &mut parts.force);
+    match mode {
+        SolverMode::LiquidfunOrder => {
+            for (v, f) in vel.iter_mut().zip(force.iter_mut()) {
+                *v += velocity_per_force * *f;
+                *f = Vec2::ZERO;
+            }
+        }
+        SolverMode::Parallel => vel
+            .par_iter_mut()
+            .with_min_len(1024)
+            .zip(force.par_iter_mut())
+            .for_each(|(v, f)| {
+                *v += velocity_per_force * *f;
+                *f = Vec2::ZERO;
+            }),
+    }
+    parts.has_force = false;
+}
+
+/// `SolveGravity` (skipped at zero gravity).
+pub(crate) fn solve_gravity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    let g = k.gravity_dv;
+    if g == Vec2::ZERO {
+        return;
+    }
+    each_particle(mode, &mut parts.vel, &parts.weight, |v, _| *v += g);
+}
+
+/// `SolvePressure`: per-particle pressure from the weight excess, body contacts first (the wall
+/// acts like a neighbour of pressure `ppw · w`, unclamped), then particle pairs.
+pub(crate) fn solve_pressure(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    bodies: &mut [FluidBody],
+    k: &StepConsts,
+    mode: SolverMode,
+) {
+    let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
+    each_particle(mode, &mut parts.pressure, &parts.weight, |h, &w| {
+        *h = (ppw * (w - MIN_PARTICLE_WEIGHT).max(0.0)).min(max_p);
+    });
+    let vpp = k.velocity_per_pressure;
+    for bc in bcs {
+        let a = bc.particle as usize;
+        let p = parts.pos[a];
+        let h = parts.pressure[a] + ppw * bc.weight;
+        let f = vpp * bc.weight * bc.mass * h * bc.normal;
+        parts.vel[a] -= k.particle_inv_mass * f;
+        bodies[bc.body as usize].apply_linear_impulse(f, p);
+    }
+    let h = &parts.pressure;
+    contact_pass(grid, mode, &mut parts.vel, |c, off, v| {
+        let (a, b) = (c.a as usize, c.b as usize);
+        let f = vpp * c.weight * (h[a] + h[b]) * c.normal;
+        v[a - off] -= f;
+        v[b - off] += f;
+    });
+}
+
+/// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
+/// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
+pub(crate) fn solve_damping(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    bodies: &mut [FluidBody],
+    k: &StepConsts,
+    mode: SolverMode,
+) {
+    let (lin, quad) = (k.linear_damping, k.quadratic_damping);
+    for bc in bcs {
+        let a = bc.particle as usize;
+        let body = &mut bodies[bc.body as usize];
+        let p = parts.pos[a];
+        let v = body.velocity_at(p) - parts.vel[a];
+        let vn = v.dot(bc.normal);
+        if vn < 0.0 {
+            let damping = (lin * bc.weight).max((-quad * vn).min(0.5));
+            let f = damping * bc.mass * vn * bc.normal;
+            parts.vel[a] += k.particle_inv_mass * f;
+            body.apply_linear_impulse(-f, p);
+        }
+    }
+    contact_pass(grid, mode, &mut parts.vel, |c, off, v| {
+        let (a, b) = (c.a as usize - off, c.b as usize - off);
+        let vn = (v[b] - v[a]).dot(c.normal);
+        if vn < 0.0 {
+            let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+            let f = damping * vn * c.normal;
+            v[a] += f;
+            v[b] -= f;
+        }
+    });
+}
+
+/// `LimitVelocity`: caps speed at one diameter per sub-step.
+pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    let cv2 = k.critical_velocity_sq;
+    each_particle(mode, &mut parts.vel, &parts.weight, |v, _| {
+        let v2 = v.dot(*v);
+        if v2 > cv2 {
+            *v *= (cv2 / v2).sqrt();
+        }
+    });
+}
+
+/// Symplectic Euler position update.
+pub(crate) fn integrate(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    let dt = k.dt;
+    each_particle(mode, &mut parts.pos, &parts.vel, |p, &v| *p += dt * v);
+}

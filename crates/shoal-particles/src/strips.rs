@@ -1,0 +1,74 @@
+//! Running a contact stage strip by strip, in parallel, without changing its result.
+//!
+//! A contact found from a particle in strip `s` touches only particles of strips `s` and
+//! `s + 1` (neighbours are in the same or the next row). So the strips of one parity own
+//! disjoint slot ranges `[bounds[s], bounds[s + 2])`, and can run at the same time: the outcome
+//! is that of the sequential order "even strips, then odd strips", whatever the thread count.
+
+/// Calls `f(strip, first_slot, slots)` for every strip `s ≡ parity (mod 2)`, where `slots` is
+/// the sub-slice of `data` for slots `[bounds[s], bounds[min(s + 2, S)])`.
+pub(crate) fn for_parity<T, F>(data: &mut [T], bounds: &[u32], parity: usize, f: &F)
+where
+    T: Send,
+    F: Fn(usize, usize, &mut [T]) + Sync,
+{
+    let strips = bounds.len() - 1;
+    if parity >= strips {
+        return;
+    }
+    let jobs = (strips - parity).div_ceil(2);
+    run(data, 0, bounds, parity, 0, jobs, f);
+}
+
+fn run<T, F>(
+    data: &mut [T],
+    offset: usize,
+    bounds: &[u32],
+    parity: usize,
+    k0: usize,
+    k1: usize,
+    f: &F,
+) where
+    T: Send,
+    F: Fn(usize, usize, &mut [T]) + Sync,
+{
+    let strips = bounds.len() - 1;
+    if k1 - k0 == 1 {
+        let s = parity + 2 * k0;
+        let lo = bounds[s] as usize;
+        let hi = bounds[(s + 2).min(strips)] as usize;
+        f(s, lo, &mut data[lo - offset..hi - offset]);
+        return;
+    }
+    let km = (k0 + k1) / 2;
+    let cut = bounds[parity + 2 * km] as usize;
+    let (left, right) = data.split_at_mut(cut - offset);
+    rayon::join(
+        || run(left, offset, bounds, parity, k0, km, f),
+        || run(right, cut, bounds, parity, km, k1, f),
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    #[test]
+    fn pieces_cover_pairs_of_strips() {
+        let bounds = [0u32, 3, 5, 9, 10, 14];
+        let mut data = vec![0u8; 14];
+        let seen = Mutex::new(Vec::new());
+        for parity in 0..2 {
+            for_parity(&mut data, &bounds, parity, &|s, lo, piece: &mut [u8]| {
+                seen.lock().unwrap().push((s, lo, piece.len()));
+            });
+        }
+        let mut seen = seen.into_inner().unwrap();
+        seen.sort();
+        assert_eq!(
+            seen,
+            vec![(0, 0, 5), (1, 3, 6), (2, 5, 5), (3, 9, 5), (4, 10, 4)]
+        );
+    }
+}

@@ -1,0 +1,368 @@
+//! The particle system: storage, neighbour grid and contact lists, and the step that runs the
+//! stages in liquidfun's order.
+
+use crate::bodies::FluidBodies;
+use crate::config::{ParticleSystemDef, StepConsts};
+use crate::coupling::{solve_collision, update_body_contacts, BodyContact};
+use crate::error::{check_finite_vec, ParticleError};
+use crate::grid::{Contact, Grid};
+use crate::group::{GroupId, ParticleGroupDef};
+use crate::stages;
+use crate::storage::{ParticleHandle, Particles};
+use crate::{ParticleResult, SolverMode};
+use glam::Vec2;
+use shoal_rigid::{Shape, Transform};
+
+/// Group id of particles created outside any group.
+pub const NO_GROUP: u32 = u32::MAX;
+
+/// A liquidfun-style water particle system.
+///
+/// ```
+/// use shoal_particles::{ParticleSystem, ParticleSystemDef, ParticleGroupDef, FluidBodies};
+/// use shoal_rigid::PolygonShape;
+/// use glam::Vec2;
+///
+/// let def = ParticleSystemDef { radius: 0.125, density: 0.005, ..Default::default() };
+/// let mut system = ParticleSystem::new(def).unwrap();
+/// let block = PolygonShape::new_box(1.0, 1.0).unwrap();
+/// system.create_group(&ParticleGroupDef::new(block, Vec2::ZERO)).unwrap();
+/// let mut bodies = FluidBodies::new();
+/// system.step(0.001, &mut bodies).unwrap();
+/// assert_eq!(system.len(), 121);
+/// ```
+pub struct ParticleSystem {
+    def: ParticleSystemDef,
+    parts: Particles,
+    grid: Grid,
+    body_contacts: Vec<BodyContact>,
+    group_count: u32,
+}
+
+impl ParticleSystem {
+    /// A system for `def` (validated; the error names the field).
+    pub fn new(def: ParticleSystemDef) -> ParticleResult<ParticleSystem> {
+        def.validate()?;
+        Ok(ParticleSystem {
+            def,
+            parts: Particles::default(),
+            grid: Grid::default(),
+            body_contacts: Vec::new(),
+            group_count: 0,
+        })
+    }
+
+    /// The definition.
+    pub fn def(&self) -> &ParticleSystemDef {
+        &self.def
+    }
+
+    /// Switches the contact-stage ordering.
+    pub fn set_mode(&mut self, mode: SolverMode) {
+        self.def.mode = mode;
+    }
+
+    /// Number of particles, including ones destroyed since the last step.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.parts.len() == 0
+    }
+
+    /// Number of particles not marked for destruction.
+    pub fn live_count(&self) -> usize {
+        self.parts.len() - self.parts.zombie_count
+    }
+
+    /// Particle buffer capacity (grows by doubling, never shrinks).
+    pub fn capacity(&self) -> usize {
+        self.parts.capacity()
+    }
+
+    /// Entries in the handle table (live plus recyclable).
+    pub fn handle_table_len(&self) -> usize {
+        self.parts.handle_table_len()
+    }
+
+    /// Mass of one particle, kg.
+    pub fn particle_mass(&self) -> f32 {
+        self.def.particle_mass()
+    }
+
+    /// Creates one particle; it joins the next step. O(1) amortised.
+    pub fn create_particle(
+        &mut self,
+        position: Vec2,
+        velocity: Vec2,
+        color: u32,
+    ) -> ParticleResult<ParticleHandle> {
+        check_finite_vec("ParticleDef.position", position)?;
+        check_finite_vec("ParticleDef.velocity", velocity)?;
+        self.push_checked(position, velocity, NO_GROUP, color)
+    }
+
+    fn push_checked(
+        &mut self,
+        p: Vec2,
+        v: Vec2,
+        group: u32,
+        color: u32,
+    ) -> ParticleResult<ParticleHandle> {
+        if self.def.max_count > 0 && self.live_count() >= self.def.max_count {
+            return Err(ParticleError::Full {
+                max_count: self.def.max_count,
+            });
+        }
+        Ok(self.parts.push(p, v, group, color))
+    }
+
+    /// Fills a shape with particles at liquidfun's lattice; returns the group and the handles of
+    /// its particles in creation order (liquidfun's index order within the group). Overlapping
+    /// groups are allowed (identical ones give exact twins).
+    pub fn create_group(
+        &mut self,
+        def: &ParticleGroupDef,
+    ) -> ParticleResult<(GroupId, Vec<ParticleHandle>)> {
+        def.validate()?;
+        let id = self.group_count;
+        self.group_count += 1;
+        let mut handles = Vec::new();
+        let mut result = Ok(());
+        let diameter = self.def.diameter();
+        let mut points = Vec::new();
+        def.for_each_point(diameter, |p, v| points.push((p, v)));
+        self.parts.reserve(points.len());
+        for (p, v) in points {
+            match self.push_checked(p, v, id, def.color) {
+                Ok(h) => handles.push(h),
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            }
+        }
+        // liquidfun re-sorts its proxies when a group is created (`UpdateContacts(true)`); the
+        // order of ties carries over into the first step, so do the same.
+        self.sort_particles(1.0 / diameter);
+        result.map(|_| (GroupId(id), handles))
+    }
+
+    /// Marks a particle for destruction at the next step (liquidfun's `DestroyParticle`); it
+    /// stays readable until then. O(1).
+    pub fn destroy_particle(&mut self, h: ParticleHandle) -> ParticleResult<()> {
+        let slot = self.slot(h)?;
+        self.parts.destroy(slot);
+        Ok(())
+    }
+
+    /// Destroys every particle inside `shape` placed at `xf` (boundary inclusive); returns how
+    /// many. O(N).
+    pub fn destroy_in_shape(&mut self, shape: &Shape, xf: &Transform) -> usize {
+        let mut n = 0;
+        for slot in 0..self.parts.len() {
+            if !self.parts.zombie[slot] && shape.test_point(xf, self.parts.pos[slot]) {
+                self.parts.destroy(slot);
+                n += 1;
+            }
+        }
+        n
+    }
+
+    fn slot(&self, h: ParticleHandle) -> ParticleResult<usize> {
+        self.parts.slot(h).ok_or(ParticleError::StaleHandle {
+            index: h.index,
+            generation: h.generation,
+        })
+    }
+
+    /// Current slot of a live particle (valid until the next step).
+    pub fn index_of(&self, h: ParticleHandle) -> Option<usize> {
+        self.parts.slot(h)
+    }
+
+    /// Handle of the particle in `slot`.
+    pub fn handle(&self, slot: usize) -> ParticleHandle {
+        self.parts.handle_of(slot)
+    }
+
+    /// Position of a particle, m.
+    pub fn position(&self, h: ParticleHandle) -> ParticleResult<Vec2> {
+        Ok(self.parts.pos[self.slot(h)?])
+    }
+
+    /// Velocity of a particle, m/s.
+    pub fn velocity(&self, h: ParticleHandle) -> ParticleResult<Vec2> {
+        Ok(self.parts.vel[self.slot(h)?])
+    }
+
+    /// Sets a particle's velocity, m/s.
+    pub fn set_velocity(&mut self, h: ParticleHandle, v: Vec2) -> ParticleResult<()> {
+        check_finite_vec("ParticleSystem::set_velocity.v", v)?;
+        let s = self.slot(h)?;
+        self.parts.vel[s] = v;
+        Ok(())
+    }
+
+    /// Adds a force, N, applied at the start of the next sub-step (liquidfun's
+    /// `ParticleApplyForce`).
+    pub fn apply_force(&mut self, h: ParticleHandle, force: Vec2) -> ParticleResult<()> {
+        check_finite_vec("ParticleSystem::apply_force.force", force)?;
+        let s = self.slot(h)?;
+        self.add_force_at(s, force);
+        Ok(())
+    }
+
+    /// Adds a force, N, to the particle in `slot` (see [`ParticleSystem::apply_force`]).
+    pub fn add_force_at(&mut self, slot: usize, force: Vec2) {
+        if force != Vec2::ZERO {
+            self.parts.force[slot] += force;
+            self.parts.has_force = true;
+        }
+    }
+
+    /// Adds a velocity change, m/s, to the particle in `slot` now.
+    pub fn add_velocity_at(&mut self, slot: usize, dv: Vec2) {
+        self.parts.vel[slot] += dv;
+    }
+
+    /// Positions by slot, m.
+    pub fn positions(&self) -> &[Vec2] {
+        &self.parts.pos
+    }
+
+    /// Velocities by slot, m/s.
+    pub fn velocities(&self) -> &[Vec2] {
+        &self.parts.vel
+    }
+
+    /// Velocities by slot, mutable (external velocity changes).
+    pub fn velocities_mut(&mut self) -> &mut [Vec2] {
+        &mut self.parts.vel
+    }
+
+    /// Weights of the last step, by slot.
+    pub fn weights(&self) -> &[f32] {
+        &self.parts.weight
+    }
+
+    /// Pressures of the last step, by slot.
+    pub fn pressures(&self) -> &[f32] {
+        &self.parts.pressure
+    }
+
+    /// Group of each slot ([`NO_GROUP`] if none).
+    pub fn groups(&self) -> &[u32] {
+        &self.parts.group
+    }
+
+    /// Colour or tag of each slot.
+    pub fn colors(&self) -> &[u32] {
+        &self.parts.color
+    }
+
+    /// Pending forces by slot, N.
+    pub fn forces(&self) -> &[Vec2] {
+        &self.parts.force
+    }
+
+    /// Particle contacts of the last step, in the order the stages used them.
+    pub fn contacts(&self) -> impl Iterator<Item = &Contact> {
+        self.grid.contacts()
+    }
+
+    /// Number of particle contacts of the last step.
+    pub fn contact_count(&self) -> usize {
+        if self.grid.strip_bounds.is_empty() {
+            0
+        } else {
+            self.grid.contact_count()
+        }
+    }
+
+    /// Particle–body contacts of the last step.
+    pub fn body_contacts(&self) -> &[BodyContact] {
+        &self.body_contacts
+    }
+
+    /// Kinetic energy, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        let m = self.def.particle_mass() as f64;
+        0.5 * m
+            * self
+                .parts
+                .vel
+                .iter()
+                .map(|v| v.length_squared() as f64)
+                .sum::<f64>()
+    }
+
+    /// Sorts slots into key order (dropping destroyed particles), as liquidfun's
+    /// `UpdateContacts` sorts its proxies.
+    fn sort_particles(&mut self, inv_diameter: f32) {
+        let mode = self.def.mode;
+        let parallel = mode == SolverMode::Parallel;
+        let ties = mode == SolverMode::LiquidfunOrder;
+        self.grid.sort(
+            &self.parts.pos,
+            &self.parts.zombie,
+            inv_diameter,
+            parallel,
+            ties,
+        );
+        self.parts.permute(&self.grid.perm, parallel);
+    }
+
+    /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
+    /// in `bodies` receive the particles' impulses; write them back to the rigid world after.
+    pub fn step(&mut self, dt: f32, bodies: &mut FluidBodies) -> ParticleResult<()> {
+        let k = StepConsts::new(&self.def, dt)?;
+        if self.parts.len() == 0 {
+            return Ok(());
+        }
+        bodies.prepare();
+        let mode = self.def.mode;
+        let parallel = mode == SolverMode::Parallel;
+        for iteration in 0..self.def.iterations {
+            // Sorting into key order also drops particles destroyed since the last step.
+            self.sort_particles(k.inv_diameter);
+            if self.parts.len() == 0 {
+                return Ok(());
+            }
+            self.grid.build_strips();
+            self.grid.find_contacts(
+                &self.parts.pos,
+                k.inv_diameter,
+                k.squared_diameter,
+                parallel,
+            );
+            update_body_contacts(&self.parts, &self.grid, bodies, &k, &mut self.body_contacts);
+            stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+            stages::solve_force(&mut self.parts, &k, mode);
+            stages::solve_gravity(&mut self.parts, &k, mode);
+            let (body_list, _) = bodies.parts_mut();
+            stages::solve_pressure(
+                &mut self.parts,
+                &self.grid,
+                &self.body_contacts,
+                body_list,
+                &k,
+                mode,
+            );
+            stages::solve_damping(
+                &mut self.parts,
+                &self.grid,
+                &self.body_contacts,
+                body_list,
+                &k,
+                mode,
+            );
+            stages::limit_velocity(&mut self.parts, &k, mode);
+            solve_collision(&mut self.parts, &self.grid, bodies, &k, iteration == 0);
+            stages::integrate(&mut self.parts, &k, mode);
+        }
+        Ok(())
+    }
+}
