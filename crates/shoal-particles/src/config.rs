@@ -18,10 +18,10 @@ pub enum SolverMode {
     /// Sequential Gauss–Seidel in liquidfun's contact order (row-major tag order): matches the
     /// reference traces as closely as float order allows. Single-threaded.
     LiquidfunOrder,
-    /// Rows of the neighbour grid are cut into strips of [`STRIP_ROWS`](crate::grid::STRIP_ROWS)
-    /// rows; even strips are solved in parallel, then odd strips. The strips depend only on the
-    /// particle positions, so results are bit-identical for any number of threads. Only the
-    /// Gauss–Seidel order of damping (and float summation order) differs from liquidfun.
+    /// Each non-empty row of the neighbour grid is a strip; even strips are solved in parallel,
+    /// then odd strips. The strips depend only on the particle positions, so results are
+    /// bit-identical for any number of threads. Only the Gauss–Seidel order of damping (and
+    /// float summation order) differs from liquidfun.
     #[default]
     Parallel,
 }

@@ -10,10 +10,6 @@ use crate::math::inv_sqrt;
 use glam::Vec2;
 use rayon::prelude::*;
 
-/// Rows of the grid per strip of the parallel solver. Fixed, so the strips (and the results)
-/// do not depend on the number of threads.
-pub const STRIP_ROWS: i64 = 4;
-
 const X_SCALE: f32 = 256.0;
 const FIELD_BIAS: i64 = 1 << 31;
 /// Key offset of the neighbour one diameter to the right (liquidfun's `rightTag`).
@@ -123,21 +119,14 @@ impl Grid {
         self.keys.extend(self.order.iter().map(|&(k, _)| k));
     }
 
-    /// Cuts the sorted slots into strips of [`STRIP_ROWS`] rows.
+    /// Cuts the sorted slots into strips, one per non-empty row.
     pub fn build_strips(&mut self) {
         self.strip_bounds.clear();
         let n = self.keys.len();
-        if n == 0 {
-            self.strip_bounds.push(0);
-            return;
-        }
-        let row0 = key_row(self.keys[0]);
         let mut start = 0usize;
-        let mut strip = 0i64;
         while start < n {
             self.strip_bounds.push(start as u32);
-            strip += 1;
-            let next_row = row0 + strip * STRIP_ROWS;
+            let next_row = key_row(self.keys[start]) + 1;
             let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
             start += self.keys[start..].partition_point(|&k| k < next_key);
         }
@@ -219,20 +208,44 @@ impl Grid {
     }
 }
 
-/// liquidfun's `AddContact` test and record.
+/// Appends liquidfun's `AddContact` for `a` against every candidate in `cands` (slots
+/// `first..`), without a data-dependent branch: each candidate is written past the end of the
+/// list and kept only if it passed (`q < d²`), so the list equals liquidfun's exactly.
 #[inline(always)]
-fn add_contact(pos: &[Vec2], a: usize, b: usize, inv_d: f32, sq_d: f32, out: &mut Vec<Contact>) {
-    let d = pos[b] - pos[a];
-    let q = d.x * d.x + d.y * d.y;
-    if q < sq_d {
+fn add_contacts(
+    pa: Vec2,
+    a: usize,
+    first: usize,
+    cands: &[Vec2],
+    inv_d: f32,
+    sq_d: f32,
+    out: &mut Vec<Contact>,
+) {
+    out.reserve(cands.len());
+    let mut len = out.len();
+    let spare = out.spare_capacity_mut().as_mut_ptr();
+    let base = len;
+    for (j, &pb) in cands.iter().enumerate() {
+        let d = pb - pa;
+        let q = d.x * d.x + d.y * d.y;
         let inv = inv_sqrt(q);
-        out.push(Contact {
+        let contact = Contact {
             a: a as u32,
-            b: b as u32,
+            b: (first + j) as u32,
             weight: 1.0 - q * inv * inv_d,
             normal: inv * d,
-        });
+        };
+        // SAFETY: `reserve` made room for `cands.len()` more contacts and at most `j` of them
+        // were kept so far, so slot `len - base` of the spare capacity is inside the allocation.
+        unsafe {
+            spare
+                .add(len - base)
+                .write(std::mem::MaybeUninit::new(contact))
+        };
+        len += (q < sq_d) as usize;
     }
+    // SAFETY: every contact below `len` was written above (or was already initialised).
+    unsafe { out.set_len(len) };
 }
 
 /// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
@@ -251,24 +264,27 @@ fn find_range(
         return;
     }
     let mut c = keys.partition_point(|&k| k < keys[start] + BOTTOM_LEFT);
+    let mut right_end = start + 1;
+    let mut bottom_end = c;
     for a in start..end {
         let ka = keys[a];
+        let pa = pos[a];
         let right = ka + RIGHT;
-        let mut b = a + 1;
-        while b < n && keys[b] <= right {
-            add_contact(pos, a, b, inv_d, sq_d, out);
-            b += 1;
+        right_end = right_end.max(a + 1);
+        while right_end < n && keys[right_end] <= right {
+            right_end += 1;
         }
+        add_contacts(pa, a, a + 1, &pos[a + 1..right_end], inv_d, sq_d, out);
         let bottom_left = ka + BOTTOM_LEFT;
         while c < n && keys[c] < bottom_left {
             c += 1;
         }
         let bottom_right = ka + BOTTOM_RIGHT;
-        let mut b = c;
-        while b < n && keys[b] <= bottom_right {
-            add_contact(pos, a, b, inv_d, sq_d, out);
-            b += 1;
+        bottom_end = bottom_end.max(c);
+        while bottom_end < n && keys[bottom_end] <= bottom_right {
+            bottom_end += 1;
         }
+        add_contacts(pa, a, c, &pos[c..bottom_end], inv_d, sq_d, out);
     }
 }
 

@@ -30,4 +30,4 @@ pub use error::{ParticleError, ParticleResult};
 pub use grid::Contact;
 pub use group::{GroupId, ParticleGroupDef};
 pub use storage::ParticleHandle;
-pub use system::{ParticleSystem, NO_GROUP};
+pub use system::{ParticleSystem, StageTimes, NO_GROUP};

@@ -10,33 +10,98 @@ use crate::strips::for_parity;
 use glam::Vec2;
 use rayon::prelude::*;
 
-/// Runs `f` over each particle contact: in list order (liquidfun) or strip-parallel.
+/// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
+/// (liquidfun) or strip-parallel.
 fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], f: F)
 where
-    T: Send,
-    F: Fn(&Contact, usize, &mut [T]) + Sync,
+    T: Send + Copy,
+    F: Fn(&Contact, &mut T, &mut T) + Sync,
 {
     let strips = grid.strip_count();
     match mode {
         SolverMode::LiquidfunOrder => {
             for list in &grid.strip_contacts[..strips] {
-                for c in list {
-                    f(c, 0, data);
-                }
+                run_list(list, 0, data, &f);
             }
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
             let job = |s: usize, offset: usize, piece: &mut [T]| {
-                for c in &lists[s] {
-                    f(c, offset, piece);
-                }
+                let second = if s + 2 < strips {
+                    &lists[s + 2][..]
+                } else {
+                    &[][..]
+                };
+                run_two(&lists[s], second, offset, piece, &f);
             };
             for parity in 0..2 {
                 for_parity(data, &grid.strip_bounds, parity, &job);
             }
         }
     }
+}
+
+/// One contact list in order. Contacts sharing `a` are consecutive and never have `b == a`, so
+/// `data[a]` is kept in a register over its run: the same operations in the same order as
+/// liquidfun's loop, without a store-to-load round trip per contact.
+#[inline(always)]
+fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    list: &[Contact],
+    offset: usize,
+    data: &mut [T],
+    f: &F,
+) {
+    let mut i = 0;
+    while i < list.len() {
+        let a = list[i].a;
+        let mut va = data[a as usize - offset];
+        while i < list.len() && list[i].a == a {
+            let c = &list[i];
+            f(c, &mut va, &mut data[c.b as usize - offset]);
+            i += 1;
+        }
+        data[a as usize - offset] = va;
+    }
+}
+
+/// Two contact lists over disjoint particles, interleaved so their dependency chains overlap.
+/// Because no particle appears in both, the result equals running one list after the other.
+#[inline(always)]
+fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    l1: &[Contact],
+    l2: &[Contact],
+    offset: usize,
+    data: &mut [T],
+    f: &F,
+) {
+    let n = l1.len().min(l2.len());
+    if n == 0 {
+        run_list(l1, offset, data, f);
+        run_list(l2, offset, data, f);
+        return;
+    }
+    let (mut a1, mut a2) = (l1[0].a as usize - offset, l2[0].a as usize - offset);
+    let (mut v1, mut v2) = (data[a1], data[a2]);
+    for (c1, c2) in l1[..n].iter().zip(&l2[..n]) {
+        let n1 = c1.a as usize - offset;
+        if n1 != a1 {
+            data[a1] = v1;
+            a1 = n1;
+            v1 = data[a1];
+        }
+        f(c1, &mut v1, &mut data[c1.b as usize - offset]);
+        let n2 = c2.a as usize - offset;
+        if n2 != a2 {
+            data[a2] = v2;
+            a2 = n2;
+            v2 = data[a2];
+        }
+        f(c2, &mut v2, &mut data[c2.b as usize - offset]);
+    }
+    data[a1] = v1;
+    data[a2] = v2;
+    run_list(&l1[n..], offset, data, f);
+    run_list(&l2[n..], offset, data, f);
 }
 
 /// Per-particle loop, parallel in the parallel mode (order-independent).
@@ -67,9 +132,9 @@ pub(crate) fn compute_weight(
     for bc in bcs {
         parts.weight[bc.particle as usize] += bc.weight;
     }
-    contact_pass(grid, mode, &mut parts.weight, |c, off, w| {
-        w[c.a as usize - off] += c.weight;
-        w[c.b as usize - off] += c.weight;
+    contact_pass(grid, mode, &mut parts.weight, |c, wa, wb| {
+        *wa += c.weight;
+        *wb += c.weight;
     });
 }
 
@@ -132,11 +197,10 @@ pub(crate) fn solve_pressure(
         bodies[bc.body as usize].apply_linear_impulse(f, p);
     }
     let h = &parts.pressure;
-    contact_pass(grid, mode, &mut parts.vel, |c, off, v| {
-        let (a, b) = (c.a as usize, c.b as usize);
-        let f = vpp * c.weight * (h[a] + h[b]) * c.normal;
-        v[a - off] -= f;
-        v[b - off] += f;
+    contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+        let f = vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
+        *va -= f;
+        *vb += f;
     });
 }
 
@@ -164,16 +228,27 @@ pub(crate) fn solve_damping(
             body.apply_linear_impulse(-f, p);
         }
     }
-    contact_pass(grid, mode, &mut parts.vel, |c, off, v| {
-        let (a, b) = (c.a as usize - off, c.b as usize - off);
-        let vn = (v[b] - v[a]).dot(c.normal);
-        if vn < 0.0 {
+    match mode {
+        SolverMode::LiquidfunOrder => contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+            let vn = (*vb - *va).dot(c.normal);
+            if vn < 0.0 {
+                let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+                let f = damping * vn * c.normal;
+                *va += f;
+                *vb -= f;
+            }
+        }),
+        // Same arithmetic without the unpredictable branch: a separating pair gets f = 0
+        // (which can only turn a -0.0 velocity component into +0.0).
+        SolverMode::Parallel => contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+            let vn = (*vb - *va).dot(c.normal);
             let damping = (lin * c.weight).max((-quad * vn).min(0.5));
-            let f = damping * vn * c.normal;
-            v[a] += f;
-            v[b] -= f;
-        }
-    });
+            let s = if vn < 0.0 { damping * vn } else { 0.0 };
+            let f = s * c.normal;
+            *va += f;
+            *vb -= f;
+        }),
+    }
 }
 
 /// `LimitVelocity`: caps speed at one diameter per sub-step.

@@ -1,12 +1,15 @@
 //! Running a contact stage strip by strip, in parallel, without changing its result.
 //!
-//! A contact found from a particle in strip `s` touches only particles of strips `s` and
-//! `s + 1` (neighbours are in the same or the next row). So the strips of one parity own
-//! disjoint slot ranges `[bounds[s], bounds[s + 2])`, and can run at the same time: the outcome
-//! is that of the sequential order "even strips, then odd strips", whatever the thread count.
+//! A strip is one non-empty row of the grid. A contact found from a particle in strip `s`
+//! touches only particles of strips `s` and `s + 1` (neighbours are in the same or the next
+//! row). So strips of one parity touch disjoint particles and can run in any order or at the
+//! same time: the outcome is that of the sequential order "even strips, then odd strips",
+//! whatever the thread count. A job takes two strips of the same parity, `s` and `s + 2`, so one
+//! thread has two independent Gauss–Seidel chains to overlap.
 
-/// Calls `f(strip, first_slot, slots)` for every strip `s ≡ parity (mod 2)`, where `slots` is
-/// the sub-slice of `data` for slots `[bounds[s], bounds[min(s + 2, S)])`.
+/// Calls `f(s, first_slot, slots)` for `s = parity, parity + 4, ...`, where `slots` is the
+/// sub-slice of `data` for slots `[bounds[s], bounds[min(s + 4, S)])` (strips `s .. s + 3`);
+/// `f` handles strips `s` and `s + 2`.
 pub(crate) fn for_parity<T, F>(data: &mut [T], bounds: &[u32], parity: usize, f: &F)
 where
     T: Send,
@@ -16,7 +19,7 @@ where
     if parity >= strips {
         return;
     }
-    let jobs = (strips - parity).div_ceil(2);
+    let jobs = (strips - parity).div_ceil(4);
     run(data, 0, bounds, parity, 0, jobs, f);
 }
 
@@ -34,14 +37,14 @@ fn run<T, F>(
 {
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
-        let s = parity + 2 * k0;
+        let s = parity + 4 * k0;
         let lo = bounds[s] as usize;
-        let hi = bounds[(s + 2).min(strips)] as usize;
+        let hi = bounds[(s + 4).min(strips)] as usize;
         f(s, lo, &mut data[lo - offset..hi - offset]);
         return;
     }
     let km = (k0 + k1) / 2;
-    let cut = bounds[parity + 2 * km] as usize;
+    let cut = bounds[parity + 4 * km] as usize;
     let (left, right) = data.split_at_mut(cut - offset);
     rayon::join(
         || run(left, offset, bounds, parity, k0, km, f),
@@ -55,9 +58,9 @@ mod tests {
     use std::sync::Mutex;
 
     #[test]
-    fn pieces_cover_pairs_of_strips() {
-        let bounds = [0u32, 3, 5, 9, 10, 14];
-        let mut data = vec![0u8; 14];
+    fn pieces_cover_four_strips() {
+        let bounds = [0u32, 3, 5, 9, 10, 14, 15];
+        let mut data = vec![0u8; 15];
         let seen = Mutex::new(Vec::new());
         for parity in 0..2 {
             for_parity(&mut data, &bounds, parity, &|s, lo, piece: &mut [u8]| {
@@ -66,9 +69,6 @@ mod tests {
         }
         let mut seen = seen.into_inner().unwrap();
         seen.sort();
-        assert_eq!(
-            seen,
-            vec![(0, 0, 5), (1, 3, 6), (2, 5, 5), (3, 9, 5), (4, 10, 4)]
-        );
+        assert_eq!(seen, vec![(0, 0, 10), (1, 3, 11), (4, 10, 5), (5, 14, 1)]);
     }
 }

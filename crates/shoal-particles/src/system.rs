@@ -37,6 +37,26 @@ pub struct ParticleSystem {
     grid: Grid,
     body_contacts: Vec<BodyContact>,
     group_count: u32,
+    profile: Option<StageTimes>,
+}
+
+/// Accumulated wall time per stage, s (see [`ParticleSystem::set_profiling`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Key computation, sort and renumbering.
+    pub sort: f64,
+    /// Particle contact search.
+    pub contacts: f64,
+    /// Particle–body contacts.
+    pub body_contacts: f64,
+    /// Weights.
+    pub weight: f64,
+    /// Pending force, gravity and pressure.
+    pub pressure: f64,
+    /// Damping.
+    pub damping: f64,
+    /// Velocity limit, anti-tunnelling collision and integration.
+    pub collision: f64,
 }
 
 impl ParticleSystem {
@@ -49,6 +69,7 @@ impl ParticleSystem {
             grid: Grid::default(),
             body_contacts: Vec::new(),
             group_count: 0,
+            profile: None,
         })
     }
 
@@ -299,6 +320,16 @@ impl ParticleSystem {
                 .sum::<f64>()
     }
 
+    /// Turns per-stage timing on (resetting it) or off. Costs a clock read per stage.
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profile = on.then(StageTimes::default);
+    }
+
+    /// Per-stage times accumulated since profiling was turned on.
+    pub fn stage_times(&self) -> Option<StageTimes> {
+        self.profile
+    }
+
     /// Sorts slots into key order (dropping destroyed particles), as liquidfun's
     /// `UpdateContacts` sorts its proxies.
     fn sort_particles(&mut self, inv_diameter: f32) {
@@ -326,11 +357,13 @@ impl ParticleSystem {
         let mode = self.def.mode;
         let parallel = mode == SolverMode::Parallel;
         for iteration in 0..self.def.iterations {
+            let mut clock = Clock::new(self.profile.is_some());
             // Sorting into key order also drops particles destroyed since the last step.
             self.sort_particles(k.inv_diameter);
             if self.parts.len() == 0 {
                 return Ok(());
             }
+            let t_sort = clock.lap();
             self.grid.build_strips();
             self.grid.find_contacts(
                 &self.parts.pos,
@@ -338,8 +371,11 @@ impl ParticleSystem {
                 k.squared_diameter,
                 parallel,
             );
+            let t_contacts = clock.lap();
             update_body_contacts(&self.parts, &self.grid, bodies, &k, &mut self.body_contacts);
+            let t_body = clock.lap();
             stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+            let t_weight = clock.lap();
             stages::solve_force(&mut self.parts, &k, mode);
             stages::solve_gravity(&mut self.parts, &k, mode);
             let (body_list, _) = bodies.parts_mut();
@@ -351,6 +387,7 @@ impl ParticleSystem {
                 &k,
                 mode,
             );
+            let t_pressure = clock.lap();
             stages::solve_damping(
                 &mut self.parts,
                 &self.grid,
@@ -359,10 +396,42 @@ impl ParticleSystem {
                 &k,
                 mode,
             );
+            let t_damping = clock.lap();
             stages::limit_velocity(&mut self.parts, &k, mode);
             solve_collision(&mut self.parts, &self.grid, bodies, &k, iteration == 0);
             stages::integrate(&mut self.parts, &k, mode);
+            let t_collision = clock.lap();
+            if let Some(p) = &mut self.profile {
+                p.sort += t_sort;
+                p.contacts += t_contacts;
+                p.body_contacts += t_body;
+                p.weight += t_weight;
+                p.pressure += t_pressure;
+                p.damping += t_damping;
+                p.collision += t_collision;
+            }
         }
         Ok(())
+    }
+}
+
+/// Lap timer that costs nothing when off.
+struct Clock(Option<std::time::Instant>);
+
+impl Clock {
+    fn new(on: bool) -> Clock {
+        Clock(on.then(std::time::Instant::now))
+    }
+
+    fn lap(&mut self) -> f64 {
+        match &mut self.0 {
+            Some(t) => {
+                let now = std::time::Instant::now();
+                let dt = (now - *t).as_secs_f64();
+                *t = now;
+                dt
+            }
+            None => 0.0,
+        }
     }
 }

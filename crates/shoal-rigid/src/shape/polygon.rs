@@ -211,7 +211,7 @@ impl PolygonShape {
     pub(crate) fn compute_aabb(&self, xf: &Transform) -> Aabb {
         let mut lower = xf.apply(self.vertex_buf[0]);
         let mut upper = lower;
-        for &v in &self.vertex_buf[1..] {
+        for &v in &self.vertices()[1..] {
             let w = xf.apply(v);
             lower = lower.min(w);
             upper = upper.max(w);
