@@ -108,10 +108,13 @@ impl Grid {
         }
         if liquidfun_ties {
             crate::introsort::std_sort(&mut self.order);
-        } else if parallel {
-            self.order.par_sort_unstable();
-        } else {
-            self.order.sort_unstable();
+        } else if !nearly_sorted_insertion(&mut self.order) {
+            // (key, old slot) pairs are unique, so every sort gives the same order.
+            if parallel {
+                self.order.par_sort_unstable();
+            } else {
+                self.order.sort_unstable();
+            }
         }
         self.perm.clear();
         self.perm.extend(self.order.iter().map(|&(_, i)| i));
@@ -206,6 +209,28 @@ impl Grid {
             start = i;
         }
     }
+}
+
+/// Insertion sort for input that is already almost in order (the previous step's order, with
+/// particles that crossed a 1/256 d boundary out of place): O(N + moves). Gives up, leaving a
+/// permutation of the input, once the moves exceed a few per element.
+fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
+    let mut budget = 4 * v.len() + 64;
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+        let moved = i - j;
+        if moved > budget {
+            return false;
+        }
+        budget -= moved;
+    }
+    true
 }
 
 /// Appends liquidfun's `AddContact` for `a` against every candidate in `cands` (slots
