@@ -27,8 +27,6 @@ pub struct FluidBody {
     pub inv_mass: f32,
     /// Inverse rotational inertia about the centre of mass, 1/(kg m²); 0 if fixed rotation.
     pub inv_inertia: f32,
-    /// Fixtures `[start, end)` in [`FluidBodies::fixtures`].
-    pub fixtures: std::ops::Range<u32>,
 }
 
 impl FluidBody {
@@ -126,9 +124,8 @@ impl FluidBodies {
         self.fixtures.clear();
     }
 
-    /// Adds a body; its fixtures are the ones pushed until the next `push_body`.
+    /// Adds a body and returns its index; [`FluidBodies::push_fixture`] adds to the last body.
     pub fn push_body(&mut self, desc: FluidBodyDesc) -> usize {
-        let start = self.fixtures.len() as u32;
         self.bodies.push(FluidBody {
             key: desc.key,
             transform: desc.transform,
@@ -138,7 +135,6 @@ impl FluidBodies {
             angular_velocity: desc.angular_velocity,
             inv_mass: desc.inv_mass,
             inv_inertia: desc.inv_inertia,
-            fixtures: start..start,
         });
         self.bodies.len() - 1
     }
@@ -153,13 +149,22 @@ impl FluidBodies {
             .len()
             .checked_sub(1)
             .expect("push_body before push_fixture");
+        self.push_fixture_to(body, key, shape);
+    }
+
+    /// Adds a fixture to body `body`. Fixtures are processed in the order they were pushed
+    /// (liquidfun: broad-phase query order), whatever their bodies.
+    ///
+    /// # Panics
+    /// If `body` is not the index of a pushed body.
+    pub fn push_fixture_to(&mut self, body: usize, key: u32, shape: Shape) {
+        assert!(body < self.bodies.len(), "no body {body}");
         self.fixtures.push(FluidFixture {
             body: body as u32,
             key,
             shape,
             aabb: Aabb::new(Vec2::ZERO, Vec2::ZERO),
         });
-        self.bodies[body].fixtures.end = self.fixtures.len() as u32;
     }
 
     /// The bodies, in insertion order.
