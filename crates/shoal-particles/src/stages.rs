@@ -27,12 +27,15 @@ where
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
             let job = |s: usize, offset: usize, piece: &mut [T]| {
-                let second = if s + 2 < strips {
-                    &lists[s + 2][..]
-                } else {
-                    &[][..]
+                let list = |j: usize| {
+                    let t = s + 2 * j;
+                    if t < strips {
+                        &lists[t][..]
+                    } else {
+                        &[][..]
+                    }
                 };
-                run_two(&lists[s], second, offset, piece, &f);
+                run_many([list(0), list(1), list(2), list(3)], offset, piece, &f);
             };
             for parity in 0..2 {
                 for_parity(data, &grid.strip_bounds, parity, &job);
@@ -64,44 +67,42 @@ fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
     }
 }
 
-/// Two contact lists over disjoint particles, interleaved so their dependency chains overlap.
-/// Because no particle appears in both, the result equals running one list after the other.
+/// `K` contact lists over disjoint particles, interleaved so their dependency chains overlap.
+/// Because no particle appears in two lists, the result equals running them one after another.
 #[inline(always)]
-fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
-    l1: &[Contact],
-    l2: &[Contact],
+fn run_many<T: Copy, F: Fn(&Contact, &mut T, &mut T), const K: usize>(
+    lists: [&[Contact]; K],
     offset: usize,
     data: &mut [T],
     f: &F,
 ) {
-    let n = l1.len().min(l2.len());
-    if n == 0 {
-        run_list(l1, offset, data, f);
-        run_list(l2, offset, data, f);
-        return;
-    }
-    let (mut a1, mut a2) = (l1[0].a as usize - offset, l2[0].a as usize - offset);
-    let (mut v1, mut v2) = (data[a1], data[a2]);
-    for (c1, c2) in l1[..n].iter().zip(&l2[..n]) {
-        let n1 = c1.a as usize - offset;
-        if n1 != a1 {
-            data[a1] = v1;
-            a1 = n1;
-            v1 = data[a1];
+    let n = lists.iter().map(|l| l.len()).min().unwrap_or(0);
+    if n > 0 {
+        let mut a = [0usize; K];
+        let mut v = [data[lists[0][0].a as usize - offset]; K];
+        for k in 0..K {
+            a[k] = lists[k][0].a as usize - offset;
+            v[k] = data[a[k]];
         }
-        f(c1, &mut v1, &mut data[c1.b as usize - offset]);
-        let n2 = c2.a as usize - offset;
-        if n2 != a2 {
-            data[a2] = v2;
-            a2 = n2;
-            v2 = data[a2];
+        for i in 0..n {
+            for k in 0..K {
+                let c = &lists[k][i];
+                let ak = c.a as usize - offset;
+                if ak != a[k] {
+                    data[a[k]] = v[k];
+                    a[k] = ak;
+                    v[k] = data[ak];
+                }
+                f(c, &mut v[k], &mut data[c.b as usize - offset]);
+            }
         }
-        f(c2, &mut v2, &mut data[c2.b as usize - offset]);
+        for k in 0..K {
+            data[a[k]] = v[k];
+        }
     }
-    data[a1] = v1;
-    data[a2] = v2;
-    run_list(&l1[n..], offset, data, f);
-    run_list(&l2[n..], offset, data, f);
+    for list in lists {
+        run_list(&list[n..], offset, data, f);
+    }
 }
 
 /// Per-particle loop, parallel in the parallel mode (order-independent).

@@ -4,12 +4,16 @@
 //! touches only particles of strips `s` and `s + 1` (neighbours are in the same or the next
 //! row). So strips of one parity touch disjoint particles and can run in any order or at the
 //! same time: the outcome is that of the sequential order "even strips, then odd strips",
-//! whatever the thread count. A job takes two strips of the same parity, `s` and `s + 2`, so one
-//! thread has two independent Gauss–Seidel chains to overlap.
+//! whatever the thread count. A job takes [`STREAMS`] strips of the same parity, `s`, `s + 2`,
+//! ..., so one thread has that many independent Gauss–Seidel chains to overlap.
 
-/// Calls `f(s, first_slot, slots)` for `s = parity, parity + 4, ...`, where `slots` is the
-/// sub-slice of `data` for slots `[bounds[s], bounds[min(s + 4, S)])` (strips `s .. s + 3`);
-/// `f` handles strips `s` and `s + 2`.
+/// Strips of one parity handled by one job.
+pub(crate) const STREAMS: usize = 4;
+const SPAN: usize = 2 * STREAMS;
+
+/// Calls `f(s, first_slot, slots)` for `s = parity, parity + SPAN, ...`, where `slots` is the
+/// sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])`; `f` handles strips
+/// `s, s + 2, ..., s + SPAN - 2`.
 pub(crate) fn for_parity<T, F>(data: &mut [T], bounds: &[u32], parity: usize, f: &F)
 where
     T: Send,
@@ -19,7 +23,7 @@ where
     if parity >= strips {
         return;
     }
-    let jobs = (strips - parity).div_ceil(4);
+    let jobs = (strips - parity).div_ceil(SPAN);
     run(data, 0, bounds, parity, 0, jobs, f);
 }
 
@@ -37,14 +41,14 @@ fn run<T, F>(
 {
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
-        let s = parity + 4 * k0;
+        let s = parity + SPAN * k0;
         let lo = bounds[s] as usize;
-        let hi = bounds[(s + 4).min(strips)] as usize;
+        let hi = bounds[(s + SPAN).min(strips)] as usize;
         f(s, lo, &mut data[lo - offset..hi - offset]);
         return;
     }
     let km = (k0 + k1) / 2;
-    let cut = bounds[parity + 4 * km] as usize;
+    let cut = bounds[parity + SPAN * km] as usize;
     let (left, right) = data.split_at_mut(cut - offset);
     rayon::join(
         || run(left, offset, bounds, parity, k0, km, f),
@@ -58,9 +62,9 @@ mod tests {
     use std::sync::Mutex;
 
     #[test]
-    fn pieces_cover_four_strips() {
-        let bounds = [0u32, 3, 5, 9, 10, 14, 15];
-        let mut data = vec![0u8; 15];
+    fn pieces_cover_span_strips() {
+        let bounds = [0u32, 3, 5, 9, 10, 14, 15, 17, 18, 20, 22];
+        let mut data = vec![0u8; 22];
         let seen = Mutex::new(Vec::new());
         for parity in 0..2 {
             for_parity(&mut data, &bounds, parity, &|s, lo, piece: &mut [u8]| {
@@ -69,6 +73,6 @@ mod tests {
         }
         let mut seen = seen.into_inner().unwrap();
         seen.sort();
-        assert_eq!(seen, vec![(0, 0, 10), (1, 3, 11), (4, 10, 5), (5, 14, 1)]);
+        assert_eq!(seen, vec![(0, 0, 18), (1, 3, 17), (8, 18, 4), (9, 20, 2)]);
     }
 }
