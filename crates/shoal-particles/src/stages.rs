@@ -84,6 +84,7 @@ fn run_many<T: Copy, F: Fn(&Contact, &mut T, &mut T), const K: usize>(
             a[k] = lists[k][0].a as usize - offset;
             v[k] = data[a[k]];
         }
+        #[allow(clippy::needless_range_loop)] // k walks the K interleaved streams
         for i in 0..n {
             for k in 0..K {
                 let c = &lists[k][i];
