@@ -11,8 +11,10 @@ use glam::Vec2;
 use rayon::prelude::*;
 
 /// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
-/// (liquidfun) or strip-parallel.
-fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], f: F)
+/// (liquidfun) or strip-parallel. `interleave` runs a job's rows side by side (worth it when
+/// each contact's update depends on the previous one's, as in damping); the result is the
+/// same either way.
+fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], interleave: bool, f: F)
 where
     T: Send + Copy,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
@@ -35,7 +37,15 @@ where
                         &[][..]
                     }
                 };
-                run_many([list(0), list(1), list(2), list(3)], offset, piece, &f);
+                if interleave {
+                    for j in (0..crate::strips::STREAMS).step_by(2) {
+                        run_two(list(j), list(j + 1), offset, piece, &f);
+                    }
+                } else {
+                    for j in 0..crate::strips::STREAMS {
+                        run_list(list(j), offset, piece, &f);
+                    }
+                }
             };
             for parity in 0..2 {
                 for_parity(data, &grid.strip_bounds, parity, &job);
@@ -67,43 +77,41 @@ fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
     }
 }
 
-/// `K` contact lists over disjoint particles, interleaved so their dependency chains overlap.
-/// Because no particle appears in two lists, the result equals running them one after another.
+/// Two contact lists over disjoint particles, interleaved so their dependency chains overlap.
+/// Because no particle appears in both, the result equals running one list after the other.
 #[inline(always)]
-fn run_many<T: Copy, F: Fn(&Contact, &mut T, &mut T), const K: usize>(
-    lists: [&[Contact]; K],
+fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    l1: &[Contact],
+    l2: &[Contact],
     offset: usize,
     data: &mut [T],
     f: &F,
 ) {
-    let n = lists.iter().map(|l| l.len()).min().unwrap_or(0);
+    let n = l1.len().min(l2.len());
     if n > 0 {
-        let mut a = [0usize; K];
-        let mut v = [data[lists[0][0].a as usize - offset]; K];
-        for k in 0..K {
-            a[k] = lists[k][0].a as usize - offset;
-            v[k] = data[a[k]];
-        }
-        #[allow(clippy::needless_range_loop)] // k walks the K interleaved streams
-        for i in 0..n {
-            for k in 0..K {
-                let c = &lists[k][i];
-                let ak = c.a as usize - offset;
-                if ak != a[k] {
-                    data[a[k]] = v[k];
-                    a[k] = ak;
-                    v[k] = data[ak];
-                }
-                f(c, &mut v[k], &mut data[c.b as usize - offset]);
+        let (mut a1, mut a2) = (l1[0].a as usize - offset, l2[0].a as usize - offset);
+        let (mut v1, mut v2) = (data[a1], data[a2]);
+        for (c1, c2) in l1[..n].iter().zip(&l2[..n]) {
+            let n1 = c1.a as usize - offset;
+            if n1 != a1 {
+                data[a1] = v1;
+                a1 = n1;
+                v1 = data[a1];
             }
+            f(c1, &mut v1, &mut data[c1.b as usize - offset]);
+            let n2 = c2.a as usize - offset;
+            if n2 != a2 {
+                data[a2] = v2;
+                a2 = n2;
+                v2 = data[a2];
+            }
+            f(c2, &mut v2, &mut data[c2.b as usize - offset]);
         }
-        for k in 0..K {
-            data[a[k]] = v[k];
-        }
+        data[a1] = v1;
+        data[a2] = v2;
     }
-    for list in lists {
-        run_list(&list[n..], offset, data, f);
-    }
+    run_list(&l1[n..], offset, data, f);
+    run_list(&l2[n..], offset, data, f);
 }
 
 /// Per-particle loop, parallel in the parallel mode (order-independent).
@@ -134,7 +142,7 @@ pub(crate) fn compute_weight(
     for bc in bcs {
         parts.weight[bc.particle as usize] += bc.weight;
     }
-    contact_pass(grid, mode, &mut parts.weight, |c, wa, wb| {
+    contact_pass(grid, mode, &mut parts.weight, false, |c, wa, wb| {
         *wa += c.weight;
         *wb += c.weight;
     });
@@ -199,7 +207,7 @@ pub(crate) fn solve_pressure(
         bodies[bc.body as usize].apply_linear_impulse(f, p);
     }
     let h = &parts.pressure;
-    contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+    contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
         let f = vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
         *va -= f;
         *vb += f;
@@ -231,18 +239,20 @@ pub(crate) fn solve_damping(
         }
     }
     match mode {
-        SolverMode::LiquidfunOrder => contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
-            let vn = (*vb - *va).dot(c.normal);
-            if vn < 0.0 {
-                let damping = (lin * c.weight).max((-quad * vn).min(0.5));
-                let f = damping * vn * c.normal;
-                *va += f;
-                *vb -= f;
-            }
-        }),
+        SolverMode::LiquidfunOrder => {
+            contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
+                let vn = (*vb - *va).dot(c.normal);
+                if vn < 0.0 {
+                    let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+                    let f = damping * vn * c.normal;
+                    *va += f;
+                    *vb -= f;
+                }
+            })
+        }
         // Same arithmetic without the unpredictable branch: a separating pair gets f = 0
         // (which can only turn a -0.0 velocity component into +0.0).
-        SolverMode::Parallel => contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+        SolverMode::Parallel => contact_pass(grid, mode, &mut parts.vel, true, |c, va, vb| {
             let vn = (*vb - *va).dot(c.normal);
             let damping = (lin * c.weight).max((-quad * vn).min(0.5));
             let s = if vn < 0.0 { damping * vn } else { 0.0 };
