@@ -79,6 +79,9 @@ pub(crate) struct Grid {
     pub strip_bounds: Vec<u32>,
     /// Contacts found from the particles of each strip, in liquidfun order.
     pub strip_contacts: Vec<Vec<Contact>>,
+    /// Longest strip list seen so far; every list is kept at least this long (plus a margin),
+    /// so rows trading places between strips do not make lists grow in steady state.
+    high_water: usize,
 }
 
 impl Grid {
@@ -162,8 +165,10 @@ impl Grid {
         let strips = self.strip_count();
         let keys = &self.keys;
         let bounds = &self.strip_bounds;
+        let room = self.high_water + self.high_water / 4 + 64;
         let work = |(s, out): (usize, &mut Vec<Contact>)| {
             out.clear();
+            out.reserve(room);
             find_range(
                 keys,
                 pos,
@@ -180,6 +185,8 @@ impl Grid {
         } else {
             lists.iter_mut().enumerate().for_each(work);
         }
+        let longest = lists.iter().map(Vec::len).max().unwrap_or(0);
+        self.high_water = self.high_water.max(longest);
     }
 
     /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
