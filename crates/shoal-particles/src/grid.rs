@@ -1,0 +1,498 @@
+//! Neighbour search: liquidfun's sorted row-major cell keys, widened to 64 bits.
+//!
+//! A key holds the row (`floor(y/d)`) in its high 32 bits and `x` in fixed point with 1/256 d
+//! resolution in its low 32 bits, both offset by 2³¹. Inside liquidfun's ±2048 d window the
+//! fields are computed with liquidfun's exact float expressions, so the sort order (hence the
+//! contact order the Gauss–Seidel stages depend on) is liquidfun's; outside it the same layout
+//! keeps working (10 km from the origin is 40,000 d), where liquidfun's 32-bit tags wrap.
+
+use crate::math::inv_sqrt;
+use glam::Vec2;
+use rayon::prelude::*;
+
+const X_SCALE: f32 = 256.0;
+const FIELD_BIAS: i64 = 1 << 31;
+/// Key offset of the neighbour one diameter to the right (liquidfun's `rightTag`).
+const RIGHT: u64 = 256;
+/// Key offset of the next row, one diameter to the left.
+const BOTTOM_LEFT: u64 = (1 << 32) - 256;
+/// Key offset of the next row, one diameter to the right.
+const BOTTOM_RIGHT: u64 = (1 << 32) + 256;
+
+/// A particle–particle contact. `a` precedes `b` in key order; `normal` points from `a` to `b`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contact {
+    /// Slot of the first particle.
+    pub a: u32,
+    /// Slot of the second particle.
+    pub b: u32,
+    /// `1 - distance/d`, with liquidfun's fast inverse square root.
+    pub weight: f32,
+    /// `(p_b - p_a) · b2InvSqrt(|p_b - p_a|²)` (not exactly unit length; zero for twins).
+    pub normal: Vec2,
+}
+
+/// Row of a scaled coordinate (`y/d`), as liquidfun's `(uint32)(y + 2048)` inside its window.
+#[inline]
+fn row_field(y: f32) -> i64 {
+    if y.abs() < 2047.0 {
+        (y + 2048.0) as i64 - 2048
+    } else {
+        y.floor() as i64
+    }
+}
+
+/// Fixed-point x of a scaled coordinate (`x/d`), as liquidfun's `(uint32)(256 x + 524288)`.
+#[inline]
+fn x_field(x: f32) -> i64 {
+    let sx = X_SCALE * x;
+    if sx.abs() < 524_000.0 {
+        (sx + 524_288.0) as i64 - 524_288
+    } else {
+        sx.floor() as i64
+    }
+}
+
+/// Key of a point given in diameters.
+#[inline]
+pub(crate) fn key_of_scaled(x: f32, y: f32) -> u64 {
+    let row = (row_field(y) + FIELD_BIAS) as u64;
+    let xf = (x_field(x) + FIELD_BIAS) as u64;
+    (row << 32) | (xf & 0xffff_ffff)
+}
+
+#[inline]
+fn key_row(key: u64) -> i64 {
+    (key >> 32) as i64 - FIELD_BIAS
+}
+
+/// The sorted keys of the current step, the strips and the contact lists.
+#[derive(Default)]
+pub(crate) struct Grid {
+    /// Key of each slot, ascending (valid after [`Grid::sort`] and the matching permutation).
+    pub keys: Vec<u64>,
+    /// `(key, old slot)` pairs being sorted.
+    order: Vec<(u64, u32)>,
+    /// Old slot of each new slot.
+    pub perm: Vec<u32>,
+    /// Slot where each strip starts; the last entry is the particle count.
+    pub strip_bounds: Vec<u32>,
+    /// Contacts found from the particles of each strip, in liquidfun order.
+    pub strip_contacts: Vec<Vec<Contact>>,
+    /// Longest strip list seen so far; every list is kept at least this long (plus a margin),
+    /// so rows trading places between strips do not make lists grow in steady state.
+    high_water: usize,
+}
+
+impl Grid {
+    /// Computes keys of live particles and sorts them. Ties are broken by the previous slot,
+    /// i.e. a stable sort of the previous order (liquidfun keeps proxies in their last sorted
+    /// order too, but its `std::sort` is unstable, so tie order can differ from it).
+    ///
+    /// With `liquidfun_ties`, the sort is libstdc++'s introsort on the key alone, so ties land
+    /// where liquidfun puts them.
+    pub fn sort(
+        &mut self,
+        pos: &[Vec2],
+        zombie: &[bool],
+        inv_d: f32,
+        parallel: bool,
+        liquidfun_ties: bool,
+    ) {
+        self.order.clear();
+        let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
+        if zombie.iter().any(|&z| z) {
+            self.order
+                .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
+        } else if parallel {
+            self.order.par_extend(pos.par_iter().enumerate().map(key));
+        } else {
+            self.order.extend(pos.iter().enumerate().map(key));
+        }
+        if liquidfun_ties {
+            crate::introsort::std_sort(&mut self.order);
+        } else if !nearly_sorted_insertion(&mut self.order) {
+            // (key, old slot) pairs are unique, so every sort gives the same order.
+            if parallel {
+                self.order.par_sort_unstable();
+            } else {
+                self.order.sort_unstable();
+            }
+        }
+        self.perm.clear();
+        self.perm.extend(self.order.iter().map(|&(_, i)| i));
+        self.keys.clear();
+        self.keys.extend(self.order.iter().map(|&(k, _)| k));
+    }
+
+    /// Cuts the sorted slots into strips, one per non-empty row.
+    pub fn build_strips(&mut self) {
+        self.strip_bounds.clear();
+        let n = self.keys.len();
+        let mut start = 0usize;
+        while start < n {
+            self.strip_bounds.push(start as u32);
+            let next_row = key_row(self.keys[start]) + 1;
+            let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
+            start += self.keys[start..].partition_point(|&k| k < next_key);
+        }
+        self.strip_bounds.push(n as u32);
+        let strips = self.strip_bounds.len() - 1;
+        if self.strip_contacts.len() < strips {
+            self.strip_contacts.resize_with(strips, Vec::new);
+        }
+    }
+
+    pub fn strip_count(&self) -> usize {
+        self.strip_bounds.len() - 1
+    }
+
+    /// Contacts of the current strips, in liquidfun's order.
+    pub fn contacts(&self) -> impl Iterator<Item = &Contact> {
+        self.strip_contacts[..self.strip_count()].iter().flatten()
+    }
+
+    pub fn contact_count(&self) -> usize {
+        self.strip_contacts[..self.strip_count()]
+            .iter()
+            .map(Vec::len)
+            .sum()
+    }
+
+    /// liquidfun's `FindContacts` over every strip (in parallel if asked: each strip writes
+    /// its own list, so the concatenated list is the same either way).
+    pub fn find_contacts(&mut self, pos: &[Vec2], inv_d: f32, sq_d: f32, parallel: bool) {
+        let strips = self.strip_count();
+        let keys = &self.keys;
+        let bounds = &self.strip_bounds;
+        let room = self.high_water + self.high_water / 4 + 64;
+        let work = |(s, out): (usize, &mut Vec<Contact>)| {
+            out.clear();
+            out.reserve(room);
+            find_range(
+                keys,
+                pos,
+                bounds[s] as usize,
+                bounds[s + 1] as usize,
+                inv_d,
+                sq_d,
+                out,
+            );
+        };
+        let lists = &mut self.strip_contacts[..strips];
+        if parallel {
+            lists.par_iter_mut().enumerate().for_each(work);
+        } else {
+            lists.iter_mut().enumerate().for_each(work);
+        }
+        let longest = lists.iter().map(Vec::len).max().unwrap_or(0);
+        self.high_water = self.high_water.max(longest);
+    }
+
+    /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
+    /// window of the box `[lower, upper]` (grown by one diameter), in key order. Each row is
+    /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
+    pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, mut f: impl FnMut(usize)) {
+        if self.keys.is_empty() {
+            return;
+        }
+        let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
+        let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
+        let (row_lo, row_hi) = (row_field(ly), row_field(uy));
+        let (x_lo, x_hi) = (x_field(lx) + FIELD_BIAS, x_field(ux) + FIELD_BIAS);
+        let first_row = key_row(self.keys[0]).max(row_lo);
+        let last_row = key_row(*self.keys.last().unwrap()).min(row_hi);
+        let mut start = 0usize;
+        for row in first_row..=last_row {
+            let base = ((row + FIELD_BIAS) as u64) << 32;
+            let lo_key = base | (x_lo as u64 & 0xffff_ffff);
+            let hi_key = base | (x_hi as u64 & 0xffff_ffff);
+            start += self.keys[start..].partition_point(|&k| k < lo_key);
+            let mut i = start;
+            while i < self.keys.len() && self.keys[i] <= hi_key {
+                f(i);
+                i += 1;
+            }
+            start = i;
+        }
+    }
+}
+
+/// Insertion sort for input that is already almost in order (the previous step's order, with
+/// particles that crossed a 1/256 d boundary out of place): O(N + moves). Gives up, leaving a
+/// permutation of the input, once the moves exceed a few per element.
+fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
+    let mut budget = 4 * v.len() + 64;
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+        let moved = i - j;
+        if moved > budget {
+            return false;
+        }
+        budget -= moved;
+    }
+    true
+}
+
+/// Appends liquidfun's `AddContact` for `a` against candidates `first..end` of `pos`, without
+/// a data-dependent branch: each candidate is written past the end of the list and kept only if
+/// it passed (`q < d²`), so the list equals liquidfun's exactly.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn add_contacts(
+    pa: Vec2,
+    a: usize,
+    pos: &[Vec2],
+    first: usize,
+    end: usize,
+    inv_d: f32,
+    sq_d: f32,
+    out: &mut Vec<Contact>,
+) {
+    if first >= end {
+        return;
+    }
+    let count = end - first;
+    // Room for whole groups of four (the SIMD path writes every lane, then keeps the hits).
+    out.reserve(count + 4);
+    let mut len = out.len();
+    let base = len;
+    let spare = out.spare_capacity_mut().as_mut_ptr();
+    let mut j = first;
+    #[cfg(target_arch = "x86_64")]
+    {
+        // SAFETY: SSE2 is part of the x86_64 baseline; loads stay inside `pos` (checked), and
+        // stores stay inside the reserved spare capacity: at most `j - first + 4 <= count + 4`.
+        unsafe {
+            while j + 4 <= pos.len() && j < end {
+                let lanes = (end - j).min(4);
+                let kept =
+                    simd4::contacts(pa, a, pos, j, lanes, inv_d, sq_d, spare.add(len - base));
+                len += kept;
+                j += lanes;
+            }
+        }
+    }
+    while j < end {
+        let pb = pos[j];
+        let d = pb - pa;
+        let q = d.x * d.x + d.y * d.y;
+        let inv = inv_sqrt(q);
+        let contact = Contact {
+            a: a as u32,
+            b: j as u32,
+            weight: 1.0 - q * inv * inv_d,
+            normal: inv * d,
+        };
+        // SAFETY: at most `j - first` contacts were kept so far, inside the reserved room.
+        unsafe {
+            spare
+                .add(len - base)
+                .write(std::mem::MaybeUninit::new(contact))
+        };
+        len += (q < sq_d) as usize;
+        j += 1;
+    }
+    // SAFETY: every contact below `len` was written above (or was already initialised).
+    unsafe { out.set_len(len) };
+}
+
+/// Four candidates at once with SSE2, operation for operation the scalar `AddContact` (same
+/// IEEE single-precision operations in the same order, no FMA), so results are bit-identical.
+#[cfg(target_arch = "x86_64")]
+mod simd4 {
+    use super::Contact;
+    use glam::Vec2;
+    use std::arch::x86_64::*;
+    use std::mem::MaybeUninit;
+
+    /// Tests candidates `j .. j + lanes` (`lanes <= 4`; `pos[j .. j + 4]` must exist) and
+    /// writes the kept ones, in order, from `dst`. Returns how many were kept.
+    ///
+    /// # Safety
+    /// `dst` must have room for 4 contacts.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn contacts(
+        pa: Vec2,
+        a: usize,
+        pos: &[Vec2],
+        j: usize,
+        lanes: usize,
+        inv_d: f32,
+        sq_d: f32,
+        dst: *mut MaybeUninit<Contact>,
+    ) -> usize {
+        debug_assert!(j + 4 <= pos.len() && lanes <= 4);
+        unsafe {
+            let p = pos.as_ptr().add(j) as *const f32;
+            let lo = _mm_loadu_ps(p);
+            let hi = _mm_loadu_ps(p.add(4));
+            let xs = _mm_shuffle_ps::<0b10_00_10_00>(lo, hi);
+            let ys = _mm_shuffle_ps::<0b11_01_11_01>(lo, hi);
+            let dx = _mm_sub_ps(xs, _mm_set1_ps(pa.x));
+            let dy = _mm_sub_ps(ys, _mm_set1_ps(pa.y));
+            let q = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
+            let hits = _mm_movemask_ps(_mm_cmplt_ps(q, _mm_set1_ps(sq_d))) & ((1 << lanes) - 1);
+            if hits == 0 {
+                return 0;
+            }
+            let xhalf = _mm_mul_ps(_mm_set1_ps(0.5), q);
+            let bits = _mm_sub_epi32(
+                _mm_set1_epi32(0x5f37_59df),
+                _mm_srai_epi32::<1>(_mm_castps_si128(q)),
+            );
+            let y = _mm_castsi128_ps(bits);
+            let y = _mm_mul_ps(
+                y,
+                _mm_sub_ps(_mm_set1_ps(1.5), _mm_mul_ps(_mm_mul_ps(xhalf, y), y)),
+            );
+            let w = _mm_sub_ps(
+                _mm_set1_ps(1.0),
+                _mm_mul_ps(_mm_mul_ps(q, y), _mm_set1_ps(inv_d)),
+            );
+            let nx = _mm_mul_ps(y, dx);
+            let ny = _mm_mul_ps(y, dy);
+            let (mut wv, mut xv, mut yv) = ([0f32; 4], [0f32; 4], [0f32; 4]);
+            _mm_storeu_ps(wv.as_mut_ptr(), w);
+            _mm_storeu_ps(xv.as_mut_ptr(), nx);
+            _mm_storeu_ps(yv.as_mut_ptr(), ny);
+            let mut kept = 0;
+            for lane in 0..4 {
+                let c = Contact {
+                    a: a as u32,
+                    b: (j + lane) as u32,
+                    weight: wv[lane],
+                    normal: Vec2::new(xv[lane], yv[lane]),
+                };
+                dst.add(kept).write(MaybeUninit::new(c));
+                kept += ((hits >> lane) & 1) as usize;
+            }
+            kept
+        }
+    }
+}
+
+/// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
+/// neighbours in the next row between one diameter left and right.
+fn find_range(
+    keys: &[u64],
+    pos: &[Vec2],
+    start: usize,
+    end: usize,
+    inv_d: f32,
+    sq_d: f32,
+    out: &mut Vec<Contact>,
+) {
+    let n = keys.len();
+    if start >= end {
+        return;
+    }
+    let mut c = keys.partition_point(|&k| k < keys[start] + BOTTOM_LEFT);
+    let mut right_end = start + 1;
+    let mut bottom_end = c;
+    for a in start..end {
+        let ka = keys[a];
+        let pa = pos[a];
+        let right = ka + RIGHT;
+        right_end = right_end.max(a + 1);
+        // The pointers advance about once per particle: two branch-free steps first, so the
+        // loop exit is rarely mispredicted.
+        for _ in 0..2 {
+            right_end += keys.get(right_end).is_some_and(|&k| k <= right) as usize;
+        }
+        while right_end < n && keys[right_end] <= right {
+            right_end += 1;
+        }
+        add_contacts(pa, a, pos, a + 1, right_end, inv_d, sq_d, out);
+        let bottom_left = ka + BOTTOM_LEFT;
+        for _ in 0..2 {
+            c += keys.get(c).is_some_and(|&k| k < bottom_left) as usize;
+        }
+        while c < n && keys[c] < bottom_left {
+            c += 1;
+        }
+        let bottom_right = ka + BOTTOM_RIGHT;
+        bottom_end = bottom_end.max(c);
+        for _ in 0..2 {
+            bottom_end += keys.get(bottom_end).is_some_and(|&k| k <= bottom_right) as usize;
+        }
+        while bottom_end < n && keys[bottom_end] <= bottom_right {
+            bottom_end += 1;
+        }
+        add_contacts(pa, a, pos, c, bottom_end, inv_d, sq_d, out);
+    }
+}
+
+/// Stand-alone neighbour search with sorted cell keys (for benchmarks and tools): every pair
+/// closer than `diameter`, in liquidfun's order over the key-sorted particles; `a` and `b` of
+/// the returned contacts index `sorted`, which receives the positions in key order.
+pub fn find_contacts_sorted(
+    positions: &[Vec2],
+    diameter: f32,
+    grid: &mut NeighbourGrid,
+    sorted: &mut Vec<Vec2>,
+) -> usize {
+    let inv_d = 1.0 / diameter;
+    let g = &mut grid.0;
+    g.order.clear();
+    g.order.extend(
+        positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32)),
+    );
+    if !nearly_sorted_insertion(&mut g.order) {
+        g.order.sort_unstable();
+    }
+    g.keys.clear();
+    g.keys.extend(g.order.iter().map(|&(k, _)| k));
+    sorted.clear();
+    sorted.extend(g.order.iter().map(|&(_, i)| positions[i as usize]));
+    g.build_strips();
+    g.find_contacts(sorted, inv_d, diameter * diameter, false);
+    g.contact_count()
+}
+
+/// Reusable buffers of [`find_contacts_sorted`].
+#[derive(Default)]
+pub struct NeighbourGrid(Grid);
+
+impl NeighbourGrid {
+    /// The contacts of the last search.
+    pub fn contacts(&self) -> impl Iterator<Item = &Contact> {
+        self.0.contacts()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_matches_liquidfun_tag_order_inside_window() {
+        // liquidfun: tag = ((y + 2048) as u32) << 20 + (256 x + 524288) as u32.
+        let tag = |x: f32, y: f32| (((y + 2048.0) as u32) << 20) + ((256.0 * x + 524288.0) as u32);
+        let pts = [
+            (0.3f32, 0.2f32),
+            (-1.7, 0.2),
+            (5.0, -3.9),
+            (-0.001, -0.001),
+            (7.99, 3.0),
+        ];
+        for &(x1, y1) in &pts {
+            for &(x2, y2) in &pts {
+                assert_eq!(
+                    tag(x1, y1).cmp(&tag(x2, y2)),
+                    key_of_scaled(x1, y1).cmp(&key_of_scaled(x2, y2))
+                );
+            }
+        }
+    }
+}

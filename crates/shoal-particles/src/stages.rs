@@ -1,0 +1,281 @@
+//! The velocity stages of one sub-step for plain water, in liquidfun's order (ALGORITHM.md §2,
+//! §4, §6): weights, pending force, gravity, pressure, damping, velocity limit, integration.
+
+use crate::bodies::FluidBody;
+use crate::config::{SolverMode, StepConsts, MIN_PARTICLE_WEIGHT};
+use crate::coupling::BodyContact;
+use crate::grid::{Contact, Grid};
+use crate::storage::Particles;
+use crate::strips::for_parity;
+use glam::Vec2;
+use rayon::prelude::*;
+
+/// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
+/// (liquidfun) or strip-parallel. `interleave` runs a job's rows side by side (worth it when
+/// each contact's update depends on the previous one's, as in damping); the result is the
+/// same either way.
+fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], interleave: bool, f: F)
+where
+    T: Send + Copy,
+    F: Fn(&Contact, &mut T, &mut T) + Sync,
+{
+    let strips = grid.strip_count();
+    match mode {
+        SolverMode::LiquidfunOrder => {
+            for list in &grid.strip_contacts[..strips] {
+                run_list(list, 0, data, &f);
+            }
+        }
+        SolverMode::Parallel => {
+            let lists = &grid.strip_contacts;
+            let job = |s: usize, offset: usize, piece: &mut [T]| {
+                let list = |j: usize| {
+                    let t = s + 2 * j;
+                    if t < strips {
+                        &lists[t][..]
+                    } else {
+                        &[][..]
+                    }
+                };
+                if interleave {
+                    for j in (0..crate::strips::STREAMS).step_by(2) {
+                        run_two(list(j), list(j + 1), offset, piece, &f);
+                    }
+                } else {
+                    for j in 0..crate::strips::STREAMS {
+                        run_list(list(j), offset, piece, &f);
+                    }
+                }
+            };
+            for parity in 0..2 {
+                for_parity(data, &grid.strip_bounds, parity, &job);
+            }
+        }
+    }
+}
+
+/// One contact list in order. Contacts sharing `a` are consecutive and never have `b == a`, so
+/// `data[a]` is kept in a register over its run: the same operations in the same order as
+/// liquidfun's loop, without a store-to-load round trip per contact.
+#[inline(always)]
+fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    list: &[Contact],
+    offset: usize,
+    data: &mut [T],
+    f: &F,
+) {
+    let mut i = 0;
+    while i < list.len() {
+        let a = list[i].a;
+        let mut va = data[a as usize - offset];
+        while i < list.len() && list[i].a == a {
+            let c = &list[i];
+            f(c, &mut va, &mut data[c.b as usize - offset]);
+            i += 1;
+        }
+        data[a as usize - offset] = va;
+    }
+}
+
+/// Two contact lists over disjoint particles, interleaved so their dependency chains overlap.
+/// Because no particle appears in both, the result equals running one list after the other.
+#[inline(always)]
+fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    l1: &[Contact],
+    l2: &[Contact],
+    offset: usize,
+    data: &mut [T],
+    f: &F,
+) {
+    let n = l1.len().min(l2.len());
+    if n > 0 {
+        let (mut a1, mut a2) = (l1[0].a as usize - offset, l2[0].a as usize - offset);
+        let (mut v1, mut v2) = (data[a1], data[a2]);
+        for (c1, c2) in l1[..n].iter().zip(&l2[..n]) {
+            let n1 = c1.a as usize - offset;
+            if n1 != a1 {
+                data[a1] = v1;
+                a1 = n1;
+                v1 = data[a1];
+            }
+            f(c1, &mut v1, &mut data[c1.b as usize - offset]);
+            let n2 = c2.a as usize - offset;
+            if n2 != a2 {
+                data[a2] = v2;
+                a2 = n2;
+                v2 = data[a2];
+            }
+            f(c2, &mut v2, &mut data[c2.b as usize - offset]);
+        }
+        data[a1] = v1;
+        data[a2] = v2;
+    }
+    run_list(&l1[n..], offset, data, f);
+    run_list(&l2[n..], offset, data, f);
+}
+
+/// Per-particle loop, parallel in the parallel mode (order-independent).
+fn each_particle<A: Send, B: Sync>(
+    mode: SolverMode,
+    a: &mut [A],
+    b: &[B],
+    f: impl Fn(&mut A, &B) + Sync + Send,
+) {
+    match mode {
+        SolverMode::LiquidfunOrder => a.iter_mut().zip(b).for_each(|(x, y)| f(x, y)),
+        SolverMode::Parallel => a
+            .par_iter_mut()
+            .with_min_len(1024)
+            .zip(b.par_iter())
+            .for_each(|(x, y)| f(x, y)),
+    }
+}
+
+/// `ComputeWeight`: body-contact weights first, then both ends of every particle contact.
+pub(crate) fn compute_weight(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    mode: SolverMode,
+) {
+    parts.weight.fill(0.0);
+    for bc in bcs {
+        parts.weight[bc.particle as usize] += bc.weight;
+    }
+    contact_pass(grid, mode, &mut parts.weight, false, |c, wa, wb| {
+        *wa += c.weight;
+        *wb += c.weight;
+    });
+}
+
+/// `SolveForce`: the pending force (user forces and `SolveCollision`'s parked velocity).
+pub(crate) fn solve_force(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    if !parts.has_force {
+        return;
+    }
+    let velocity_per_force = k.dt * k.particle_inv_mass;
+    let (vel, force) = (&mut parts.vel, &mut parts.force);
+    match mode {
+        SolverMode::LiquidfunOrder => {
+            for (v, f) in vel.iter_mut().zip(force.iter_mut()) {
+                *v += velocity_per_force * *f;
+                *f = Vec2::ZERO;
+            }
+        }
+        SolverMode::Parallel => vel
+            .par_iter_mut()
+            .with_min_len(1024)
+            .zip(force.par_iter_mut())
+            .for_each(|(v, f)| {
+                *v += velocity_per_force * *f;
+                *f = Vec2::ZERO;
+            }),
+    }
+    parts.has_force = false;
+}
+
+/// `SolveGravity` (skipped at zero gravity).
+pub(crate) fn solve_gravity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    let g = k.gravity_dv;
+    if g == Vec2::ZERO {
+        return;
+    }
+    each_particle(mode, &mut parts.vel, &parts.weight, |v, _| *v += g);
+}
+
+/// `SolvePressure`: per-particle pressure from the weight excess, body contacts first (the wall
+/// acts like a neighbour of pressure `ppw · w`, unclamped), then particle pairs.
+pub(crate) fn solve_pressure(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    bodies: &mut [FluidBody],
+    k: &StepConsts,
+    mode: SolverMode,
+) {
+    let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
+    each_particle(mode, &mut parts.pressure, &parts.weight, |h, &w| {
+        *h = (ppw * (w - MIN_PARTICLE_WEIGHT).max(0.0)).min(max_p);
+    });
+    let vpp = k.velocity_per_pressure;
+    for bc in bcs {
+        let a = bc.particle as usize;
+        let p = parts.pos[a];
+        let h = parts.pressure[a] + ppw * bc.weight;
+        let f = vpp * bc.weight * bc.mass * h * bc.normal;
+        parts.vel[a] -= k.particle_inv_mass * f;
+        bodies[bc.body as usize].apply_linear_impulse(f, p);
+    }
+    let h = &parts.pressure;
+    contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
+        let f = vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
+        *va -= f;
+        *vb += f;
+    });
+}
+
+/// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
+/// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
+pub(crate) fn solve_damping(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    bodies: &mut [FluidBody],
+    k: &StepConsts,
+    mode: SolverMode,
+) {
+    let (lin, quad) = (k.linear_damping, k.quadratic_damping);
+    for bc in bcs {
+        let a = bc.particle as usize;
+        let body = &mut bodies[bc.body as usize];
+        let p = parts.pos[a];
+        let v = body.velocity_at(p) - parts.vel[a];
+        let vn = v.dot(bc.normal);
+        if vn < 0.0 {
+            let damping = (lin * bc.weight).max((-quad * vn).min(0.5));
+            let f = damping * bc.mass * vn * bc.normal;
+            parts.vel[a] += k.particle_inv_mass * f;
+            body.apply_linear_impulse(-f, p);
+        }
+    }
+    match mode {
+        SolverMode::LiquidfunOrder => {
+            contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
+                let vn = (*vb - *va).dot(c.normal);
+                if vn < 0.0 {
+                    let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+                    let f = damping * vn * c.normal;
+                    *va += f;
+                    *vb -= f;
+                }
+            })
+        }
+        // Same arithmetic without the unpredictable branch: a separating pair gets f = 0
+        // (which can only turn a -0.0 velocity component into +0.0).
+        SolverMode::Parallel => contact_pass(grid, mode, &mut parts.vel, true, |c, va, vb| {
+            let vn = (*vb - *va).dot(c.normal);
+            let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+            let s = if vn < 0.0 { damping * vn } else { 0.0 };
+            let f = s * c.normal;
+            *va += f;
+            *vb -= f;
+        }),
+    }
+}
+
+/// `LimitVelocity`: caps speed at one diameter per sub-step.
+pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    let cv2 = k.critical_velocity_sq;
+    each_particle(mode, &mut parts.vel, &parts.weight, |v, _| {
+        let v2 = v.dot(*v);
+        if v2 > cv2 {
+            *v *= (cv2 / v2).sqrt();
+        }
+    });
+}
+
+/// Symplectic Euler position update.
+pub(crate) fn integrate(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    let dt = k.dt;
+    each_particle(mode, &mut parts.pos, &parts.vel, |p, &v| *p += dt * v);
+}
