@@ -225,7 +225,7 @@ impl LoneBox {
             inv_mass: self.inv_mass,
             inv_inertia: self.inv_inertia,
         });
-        bodies.push_fixture(0, self.shape.clone());
+        bodies.push_fixture(0, self.shape);
     }
 
     fn integrate(&mut self, body: &shoal_particles::FluidBody, dt: f32) {

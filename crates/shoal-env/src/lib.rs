@@ -1,1 +1,21 @@
-//! shoal-env: filled by later work.
+//! Environments (tank, drag, no fluid), the coupled world step and run records for shoal.
+//!
+//! The step order lives in one place, [`Simulation::step`].
+
+pub mod drag;
+pub mod environment;
+pub mod error;
+pub mod no_fluid;
+pub mod record;
+pub mod simulation;
+pub mod swimmer;
+pub mod tank;
+
+pub use drag::{DragDef, DragEnvironment};
+pub use environment::Environment;
+pub use error::{EnvError, EnvResult};
+pub use no_fluid::NoFluid;
+pub use record::{Recorder, Sample};
+pub use simulation::{Simulation, StepSettings};
+pub use swimmer::{Pose, Swimmer, SwimmerSpec, TriangleControl};
+pub use tank::{Tank, TankDef};

@@ -57,7 +57,7 @@ impl ParticleGroupDef {
         if !(aabb.lower.is_finite() && aabb.upper.is_finite()) {
             return Err(invalid(
                 "ParticleGroupDef.shape",
-                &self.shape,
+                self.shape,
                 "shape must be finite",
             ));
         }

@@ -65,7 +65,7 @@ impl RigidCoupling {
                 });
                 slots[i] = (epoch, index as u32);
             }
-            bodies.push_fixture_to(slots[i].1 as usize, fh.0, fixture.shape().clone());
+            bodies.push_fixture_to(slots[i].1 as usize, fh.0, *fixture.shape());
             true
         });
     }

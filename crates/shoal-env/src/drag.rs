@@ -1,0 +1,165 @@
+//! The Sfakiotakis–Tsakiris quadratic drag model (SPEC.md §2): no particles; every face in
+//! contact with the water feels `F_T = -λ_T sgn(v_T) v_T²` along the face and
+//! `F_N = -λ_N sgn(v_N) v_N²` across it, with `λ = ½ ρ C l`.
+
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+use shoal_rigid::{BodyHandle, RigidResult, World};
+
+/// Coefficients of the drag model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DragDef {
+    /// Fluid density ρ in `λ_T = ½ ρ C l`, kg/m² (1 in the paper; only scales the forces).
+    pub density: f32,
+    /// Shape coefficient C of the tangential drag (1 in the paper).
+    pub shape_coefficient: f32,
+    /// `λ_N / λ_T` (10 in the paper, as for some swimming animals).
+    pub normal_to_tangential: f32,
+}
+
+impl Default for DragDef {
+    fn default() -> Self {
+        DragDef {
+            density: 1.0,
+            shape_coefficient: 1.0,
+            normal_to_tangential: 10.0,
+        }
+    }
+}
+
+/// A face that feels drag.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum DragFace {
+    /// A segment fixed in one rigid body (body frame, m); the force acts at its midpoint.
+    Rigid {
+        /// The body.
+        body: BodyHandle,
+        /// First end, body frame, m.
+        local_a: Vec2,
+        /// Second end, body frame, m.
+        local_b: Vec2,
+    },
+    /// A face spanning two bodies' origins (a pseudo-soft side between two nodes); its
+    /// velocity is the mean of the two ends' and the force is shared equally.
+    Span {
+        /// Body at the first end.
+        a: BodyHandle,
+        /// Body at the second end.
+        b: BodyHandle,
+    },
+}
+
+/// The force on one face moving at `velocity` (m/s, relative to still water) with unit tangent
+/// `tangent` and length `length` (m), N.
+pub fn face_force(def: &DragDef, tangent: Vec2, length: f32, velocity: Vec2) -> Vec2 {
+    let normal = Vec2::new(-tangent.y, tangent.x);
+    let lambda_t = 0.5 * def.density * def.shape_coefficient * length;
+    let lambda_n = def.normal_to_tangential * lambda_t;
+    let v_t = velocity.dot(tangent);
+    let v_n = velocity.dot(normal);
+    // -sgn(v) v² = -v |v|
+    -lambda_t * v_t * v_t.abs() * tangent - lambda_n * v_n * v_n.abs() * normal
+}
+
+/// Applies the drag force of every face to the world's bodies (as forces for the next step).
+pub fn apply_drag(def: &DragDef, faces: &[DragFace], world: &mut World) -> RigidResult<()> {
+    for face in faces {
+        match *face {
+            DragFace::Rigid {
+                body,
+                local_a,
+                local_b,
+            } => {
+                let xf = world.body(body).transform();
+                let (pa, pb) = (xf.apply(local_a), xf.apply(local_b));
+                let mid = 0.5 * (pa + pb);
+                let length = pa.distance(pb);
+                if length <= f32::EPSILON {
+                    continue;
+                }
+                let v = world.body(body).linear_velocity_from_world_point(mid);
+                let f = face_force(def, (pb - pa) / length, length, v);
+                world.apply_force(body, f, mid, true)?;
+            }
+            DragFace::Span { a, b } => {
+                let (pa, pb) = (world.body(a).position(), world.body(b).position());
+                let length = pa.distance(pb);
+                if length <= f32::EPSILON {
+                    continue;
+                }
+                let v = 0.5 * (world.body(a).linear_velocity() + world.body(b).linear_velocity());
+                let f = face_force(def, (pb - pa) / length, length, v);
+                world.apply_force(a, 0.5 * f, pa, true)?;
+                world.apply_force(b, 0.5 * f, pb, true)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_opposes_motion_and_is_quadratic() {
+        let def = DragDef::default();
+        // A 2 m face along x moving at (1, 2): λ_T = 1, λ_N = 10.
+        let f = face_force(&def, Vec2::X, 2.0, Vec2::new(1.0, 2.0));
+        assert!((f - Vec2::new(-1.0, -40.0)).length() < 1e-5);
+        let f2 = face_force(&def, Vec2::X, 2.0, Vec2::new(-2.0, -4.0));
+        assert!((f2 - Vec2::new(4.0, 160.0)).length() < 1e-4);
+    }
+}
+
+/// The drag environment: no particles; every step each of the swimmer's faces feels the
+/// quadratic drag of its velocity relative to still water.
+#[derive(Clone, Debug, Default)]
+pub struct DragEnvironment {
+    /// Coefficients.
+    pub def: DragDef,
+    faces: Vec<DragFace>,
+}
+
+impl DragEnvironment {
+    /// A drag environment with coefficients `def`.
+    pub fn new(def: DragDef) -> DragEnvironment {
+        DragEnvironment {
+            def,
+            faces: Vec::new(),
+        }
+    }
+}
+
+impl crate::environment::Environment for DragEnvironment {
+    fn name(&self) -> &'static str {
+        "drag"
+    }
+
+    fn setup(
+        &mut self,
+        world: &mut World,
+        swimmer: &crate::swimmer::Swimmer,
+    ) -> crate::EnvResult<()> {
+        self.faces = swimmer.drag_faces(world);
+        Ok(())
+    }
+
+    fn prepare_step(
+        &mut self,
+        world: &mut World,
+        _swimmer: &crate::swimmer::Swimmer,
+        _dt: f32,
+    ) -> crate::EnvResult<()> {
+        apply_drag(&self.def, &self.faces, world)?;
+        Ok(())
+    }
+
+    fn fluid(&self) -> Option<&shoal_particles::ParticleSystem> {
+        None
+    }
+
+    fn fluid_mut(&mut self) -> Option<&mut shoal_particles::ParticleSystem> {
+        None
+    }
+}

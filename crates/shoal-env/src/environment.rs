@@ -1,0 +1,27 @@
+//! The one interface every environment implements: tank, drag, no fluid (and the particle
+//! cloud and mobile tank, which move their water with the swimmer).
+
+use crate::error::EnvResult;
+use crate::swimmer::Swimmer;
+use shoal_particles::ParticleSystem;
+use shoal_rigid::World;
+
+/// An environment: the water (if any) and what it does to the swimmer each step.
+pub trait Environment: Send {
+    /// Short name for tables and file names.
+    fn name(&self) -> &'static str;
+
+    /// Called once, after the swimmer is built and before the first step: walls, water, and
+    /// removal of particles created inside the swimmer's parts.
+    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()>;
+
+    /// Called every step before the rigid solve: face drag forces, or the fluid's own upkeep
+    /// (restoring forces, deletions and injections, recycling).
+    fn prepare_step(&mut self, world: &mut World, swimmer: &Swimmer, dt: f32) -> EnvResult<()>;
+
+    /// The particle fluid, if the environment has one.
+    fn fluid(&self) -> Option<&ParticleSystem>;
+
+    /// The particle fluid, mutable.
+    fn fluid_mut(&mut self) -> Option<&mut ParticleSystem>;
+}

@@ -1,0 +1,234 @@
+//! A swimmer in the coupled world: its morphology, its controller, and what a run records of it.
+
+use crate::drag::DragFace;
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+use shoal_rigid::{BodyHandle, World};
+use shoal_swimmers::jet::{JetController, JetSwimmer, JetSwimmerDef};
+use shoal_swimmers::triangle::{TriangleSwimmer, TriangleSwimmerDef, BACK_LEFT, BACK_RIGHT, FRONT};
+use shoal_swimmers::{Chemotaxis, Pacemaker, SensorReading, SideDrive, SwimmerResult};
+
+/// How the triangular swimmer's pacemaker is modulated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TriangleControl {
+    /// One of the paper's sensor-driven controllers.
+    Chemotaxis(Chemotaxis),
+    /// Fixed amplitudes and phases (the motion-analysis gaits).
+    OpenLoop(SideDrive),
+}
+
+/// What to build and how to drive it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum SwimmerSpec {
+    /// The pseudo-soft triangular swimmer.
+    Triangle {
+        /// Morphology.
+        body: TriangleSwimmerDef,
+        /// Pacemaker (frequency, waveform, start time).
+        pacemaker: Pacemaker,
+        /// Modulation of the pacemaker.
+        control: TriangleControl,
+    },
+    /// The jet-propelled swimmer.
+    Jet {
+        /// Morphology.
+        body: JetSwimmerDef,
+        /// Stroke and PI joint control.
+        controller: JetController,
+    },
+}
+
+impl SwimmerSpec {
+    /// The paper's Swimmer A, B or C with default morphology and pacemaker.
+    pub fn chemotaxis(kind: Chemotaxis) -> SwimmerSpec {
+        SwimmerSpec::Triangle {
+            body: TriangleSwimmerDef::default(),
+            pacemaker: Pacemaker::default(),
+            control: TriangleControl::Chemotaxis(kind),
+        }
+    }
+}
+
+/// A swimmer's pose, as recorded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// Centre (triangle: centroid of the nodes; jet: mean of the triangle centroids), m.
+    pub center: Vec2,
+    /// Heading, rad (left turns positive).
+    pub heading: f32,
+    /// Front point (front node, or nose), m.
+    pub front: Vec2,
+}
+
+/// A built swimmer with its controller state.
+#[derive(Clone, Debug)]
+pub enum Swimmer {
+    /// Triangular swimmer.
+    Triangle {
+        /// Bodies and joints.
+        swimmer: TriangleSwimmer,
+        /// Pacemaker.
+        pacemaker: Pacemaker,
+        /// Modulation.
+        control: TriangleControl,
+        /// The drive of the last step.
+        last_drive: SideDrive,
+        /// Sensor readings of the last step.
+        last_sensors: SensorReading,
+    },
+    /// Jet swimmer.
+    Jet {
+        /// Bodies and joints.
+        swimmer: JetSwimmer,
+        /// Stroke and PI state.
+        controller: JetController,
+    },
+}
+
+impl Swimmer {
+    /// Builds `spec` in `world` with centre `center` (m) and heading `heading` (rad).
+    pub fn build(
+        spec: &SwimmerSpec,
+        world: &mut World,
+        center: Vec2,
+        heading: f32,
+    ) -> SwimmerResult<Swimmer> {
+        Ok(match *spec {
+            SwimmerSpec::Triangle {
+                body,
+                pacemaker,
+                control,
+            } => Swimmer::Triangle {
+                swimmer: body.build(world, center, heading)?,
+                pacemaker,
+                control,
+                last_drive: SideDrive::default(),
+                last_sensors: SensorReading::default(),
+            },
+            SwimmerSpec::Jet { body, controller } => Swimmer::Jet {
+                swimmer: body.build(world, center, heading)?,
+                controller,
+            },
+        })
+    }
+
+    /// Reads the sensors at controller time `t` (s, start of the step) and sets the joint
+    /// targets for the step of length `dt` (s).
+    pub fn control(
+        &mut self,
+        world: &mut World,
+        source: Vec2,
+        t: f32,
+        dt: f32,
+    ) -> SwimmerResult<()> {
+        match self {
+            Swimmer::Triangle {
+                swimmer,
+                pacemaker,
+                control,
+                last_drive,
+                last_sensors,
+            } => {
+                let sensors = swimmer.sensors(world, source);
+                let drive = match control {
+                    TriangleControl::Chemotaxis(c) => c.drive(sensors),
+                    TriangleControl::OpenLoop(d) => *d,
+                };
+                let (left, right) = pacemaker.rest_lengths(t, &drive);
+                swimmer.set_actuation(world, left, right)?;
+                *last_drive = drive;
+                *last_sensors = sensors;
+                Ok(())
+            }
+            Swimmer::Jet {
+                swimmer,
+                controller,
+            } => controller.apply(world, swimmer, t, dt),
+        }
+    }
+
+    /// Current pose.
+    pub fn pose(&self, world: &World) -> Pose {
+        match self {
+            Swimmer::Triangle { swimmer, .. } => Pose {
+                center: swimmer.center(world),
+                heading: swimmer.heading(world),
+                front: swimmer.node(world, FRONT),
+            },
+            Swimmer::Jet { swimmer, .. } => Pose {
+                center: swimmer.center(world),
+                heading: swimmer.heading(world),
+                front: swimmer.nose(world),
+            },
+        }
+    }
+
+    /// Every body of the swimmer.
+    pub fn bodies(&self) -> Vec<BodyHandle> {
+        match self {
+            Swimmer::Triangle { swimmer, .. } => swimmer.body.bodies().collect(),
+            Swimmer::Jet { swimmer, .. } => swimmer
+                .triangles
+                .iter()
+                .chain(&swimmer.vertex_circles)
+                .copied()
+                .collect(),
+        }
+    }
+
+    /// The faces that meet the water, for the drag model: the triangle's three sides between
+    /// nodes; the jet swimmer's triangle sides.
+    pub fn drag_faces(&self, world: &World) -> Vec<DragFace> {
+        match self {
+            Swimmer::Triangle { swimmer, .. } => swimmer
+                .body
+                .faces
+                .iter()
+                .map(|f| DragFace::Span {
+                    a: swimmer.body.nodes[f.a],
+                    b: swimmer.body.nodes[f.b],
+                })
+                .collect(),
+            Swimmer::Jet { swimmer, .. } => {
+                let mut faces = Vec::with_capacity(9);
+                for &t in &swimmer.triangles {
+                    let shape = *world.fixture(world.body(t).fixtures()[0]).shape();
+                    if let shoal_rigid::Shape::Polygon(p) = shape {
+                        let v = p.vertices();
+                        for i in 0..v.len() {
+                            faces.push(DragFace::Rigid {
+                                body: t,
+                                local_a: v[i],
+                                local_b: v[(i + 1) % v.len()],
+                            });
+                        }
+                    }
+                }
+                faces
+            }
+        }
+    }
+
+    /// Sensor readings and drive of the last step (triangle swimmers; zeros for the jet).
+    pub fn last_drive(&self) -> (SensorReading, SideDrive) {
+        match self {
+            Swimmer::Triangle {
+                last_sensors,
+                last_drive,
+                ..
+            } => (*last_sensors, *last_drive),
+            Swimmer::Jet { .. } => (SensorReading::default(), SideDrive::default()),
+        }
+    }
+
+    /// Back-node positions (triangle) for sensor placement checks.
+    pub fn sensor_nodes(&self, world: &World) -> Option<(Vec2, Vec2)> {
+        match self {
+            Swimmer::Triangle { swimmer, .. } => Some((
+                swimmer.node(world, BACK_LEFT),
+                swimmer.node(world, BACK_RIGHT),
+            )),
+            Swimmer::Jet { .. } => None,
+        }
+    }
+}

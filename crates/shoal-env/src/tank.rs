@@ -1,0 +1,170 @@
+//! The full particle tank (SPEC.md §2): a walled square filled with the paper's two
+//! overlapping water groups.
+
+use crate::environment::Environment;
+use crate::error::{invalid, EnvResult};
+use crate::swimmer::Swimmer;
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+use shoal_particles::{ParticleGroupDef, ParticleSystem, ParticleSystemDef};
+use shoal_rigid::{BodyDef, BodyHandle, FixtureDef, PolygonShape, Shape, World};
+
+/// The paper's water: radius 0.125 m, density 0.005 kg/m², no gravity, liquidfun's pressure
+/// and damping strengths.
+pub fn paper_water() -> ParticleSystemDef {
+    ParticleSystemDef {
+        radius: 0.125,
+        density: 0.005,
+        ..ParticleSystemDef::default()
+    }
+}
+
+/// A walled square tank.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TankDef {
+    /// Interior side length, m (20 m in the paper's performance runs).
+    pub side: f32,
+    /// Centre of the tank, m (the gradient source sits here in the paper).
+    pub center: Vec2,
+    /// Wall thickness, m (walls are boxes just outside the interior).
+    pub wall_thickness: f32,
+    /// Number of identical overlapping water groups filling the interior (2 in the paper, to
+    /// raise pressure).
+    pub groups: u32,
+    /// The water.
+    pub water: ParticleSystemDef,
+}
+
+impl Default for TankDef {
+    fn default() -> Self {
+        TankDef {
+            side: 20.0,
+            center: Vec2::ZERO,
+            wall_thickness: 1.0,
+            groups: 2,
+            water: paper_water(),
+        }
+    }
+}
+
+impl TankDef {
+    /// Checks the numbers.
+    pub fn validate(&self) -> EnvResult<()> {
+        if !(self.side.is_finite() && self.side > 0.0) {
+            return Err(invalid("TankDef.side", self.side, "must be finite and > 0"));
+        }
+        if !self.center.is_finite() {
+            return Err(invalid("TankDef.center", self.center, "must be finite"));
+        }
+        if !(self.wall_thickness.is_finite() && self.wall_thickness > 0.0) {
+            return Err(invalid(
+                "TankDef.wall_thickness",
+                self.wall_thickness,
+                "must be finite and > 0",
+            ));
+        }
+        if self.groups == 0 {
+            return Err(invalid("TankDef.groups", self.groups, "must be >= 1"));
+        }
+        self.water.validate()?;
+        Ok(())
+    }
+}
+
+/// Creates a static walled square of interior side `side` centred at `center`: four boxes of
+/// thickness `thickness` just outside the interior, on one static body.
+pub fn build_walls(
+    world: &mut World,
+    center: Vec2,
+    side: f32,
+    thickness: f32,
+) -> EnvResult<BodyHandle> {
+    let body = world.create_body(&BodyDef {
+        position: center,
+        ..BodyDef::default()
+    })?;
+    let h = 0.5 * side;
+    let t = 0.5 * thickness;
+    let boxes = [
+        (Vec2::new(0.0, -h - t), h + thickness, t),
+        (Vec2::new(h + t, 0.0), t, h + thickness),
+        (Vec2::new(0.0, h + t), h + thickness, t),
+        (Vec2::new(-h - t, 0.0), t, h + thickness),
+    ];
+    for (c, hx, hy) in boxes {
+        let shape = Shape::Polygon(PolygonShape::new_oriented_box(hx, hy, c, 0.0)?);
+        world.create_fixture(body, &FixtureDef::new(shape))?;
+    }
+    Ok(body)
+}
+
+/// Removes the particles created inside the swimmer's nodes and scales (the hollow cavity keeps
+/// its water, as in the paper); returns how many.
+pub fn clear_swimmer_volume(fluid: &mut ParticleSystem, world: &World, swimmer: &Swimmer) -> usize {
+    let mut removed = 0;
+    for b in swimmer.bodies() {
+        let body = world.body(b);
+        let xf = body.transform();
+        for &f in body.fixtures() {
+            removed += fluid.destroy_in_shape(world.fixture(f).shape(), &xf);
+        }
+    }
+    removed
+}
+
+/// The tank environment.
+pub struct Tank {
+    /// Its definition.
+    pub def: TankDef,
+    fluid: ParticleSystem,
+    walls: Option<BodyHandle>,
+}
+
+impl Tank {
+    /// A tank from `def` (water is created at setup).
+    pub fn new(def: TankDef) -> EnvResult<Tank> {
+        def.validate()?;
+        let fluid = ParticleSystem::new(def.water.clone())?;
+        Ok(Tank {
+            def,
+            fluid,
+            walls: None,
+        })
+    }
+
+    /// The wall body, once set up.
+    pub fn walls(&self) -> Option<BodyHandle> {
+        self.walls
+    }
+}
+
+impl Environment for Tank {
+    fn name(&self) -> &'static str {
+        "tank"
+    }
+
+    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+        let d = &self.def;
+        self.walls = Some(build_walls(world, d.center, d.side, d.wall_thickness)?);
+        let shape = Shape::Polygon(PolygonShape::new_box(0.5 * d.side, 0.5 * d.side)?);
+        for _ in 0..d.groups {
+            self.fluid
+                .create_group(&ParticleGroupDef::new(shape, d.center))?;
+        }
+        clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        Ok(())
+    }
+
+    fn prepare_step(&mut self, _world: &mut World, _swimmer: &Swimmer, _dt: f32) -> EnvResult<()> {
+        Ok(())
+    }
+
+    fn fluid(&self) -> Option<&ParticleSystem> {
+        Some(&self.fluid)
+    }
+
+    fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
+        Some(&mut self.fluid)
+    }
+}
