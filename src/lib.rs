@@ -6,3 +6,5 @@ pub use shoal_env as env;
 pub use shoal_particles as particles;
 pub use shoal_rigid as rigid;
 pub use shoal_swimmers as swimmers;
+
+pub mod experiments;

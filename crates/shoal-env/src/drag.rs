@@ -4,6 +4,7 @@
 
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
+use shoal_rigid::math::cross;
 use shoal_rigid::{BodyHandle, RigidResult, World};
 
 /// Coefficients of the drag model.
@@ -61,8 +62,17 @@ pub fn face_force(def: &DragDef, tangent: Vec2, length: f32, velocity: Vec2) -> 
     -lambda_t * v_t * v_t.abs() * tangent - lambda_n * v_n * v_n.abs() * normal
 }
 
-/// Applies the drag force of every face to the world's bodies (as forces for the next step).
-pub fn apply_drag(def: &DragDef, faces: &[DragFace], world: &mut World) -> RigidResult<()> {
+/// Applies the drag force of every face to the world's bodies (as forces for the next step of
+/// `dt` seconds). The force is explicit, so on light bodies a large `λ |v| dt / m` would
+/// overshoot and reverse the face's velocity within one step, and grow without bound; each
+/// component is therefore capped at the force that would just stop the face in one step (a
+/// no-op at the paper's masses, where `λ |v| dt / m` stays below about 0.4).
+pub fn apply_drag(
+    def: &DragDef,
+    faces: &[DragFace],
+    world: &mut World,
+    dt: f32,
+) -> RigidResult<()> {
     for face in faces {
         match *face {
             DragFace::Rigid {
@@ -70,31 +80,64 @@ pub fn apply_drag(def: &DragDef, faces: &[DragFace], world: &mut World) -> Rigid
                 local_a,
                 local_b,
             } => {
-                let xf = world.body(body).transform();
+                let b = world.body(body);
+                let xf = b.transform();
                 let (pa, pb) = (xf.apply(local_a), xf.apply(local_b));
                 let mid = 0.5 * (pa + pb);
                 let length = pa.distance(pb);
                 if length <= f32::EPSILON {
                     continue;
                 }
-                let v = world.body(body).linear_velocity_from_world_point(mid);
-                let f = face_force(def, (pb - pa) / length, length, v);
+                let tangent = (pb - pa) / length;
+                let v = b.linear_velocity_from_world_point(mid);
+                let r = mid - b.world_center();
+                let (inv_m, inv_i) = (b.inv_mass(), b.inv_inertia());
+                let inv_mass_along = |d: Vec2| inv_m + inv_i * cross(r, d) * cross(r, d);
+                let f = capped_face_force(def, tangent, length, v, dt, inv_mass_along);
                 world.apply_force(body, f, mid, true)?;
             }
             DragFace::Span { a, b } => {
-                let (pa, pb) = (world.body(a).position(), world.body(b).position());
+                let (ba, bb) = (world.body(a), world.body(b));
+                let (pa, pb) = (ba.position(), bb.position());
                 let length = pa.distance(pb);
                 if length <= f32::EPSILON {
                     continue;
                 }
-                let v = 0.5 * (world.body(a).linear_velocity() + world.body(b).linear_velocity());
-                let f = face_force(def, (pb - pa) / length, length, v);
+                let v = 0.5 * (ba.linear_velocity() + bb.linear_velocity());
+                // Half the force on each end moves the midpoint by (inv_a + inv_b) / 4 per unit.
+                let inv = 0.25 * (ba.inv_mass() + bb.inv_mass());
+                let f = capped_face_force(def, (pb - pa) / length, length, v, dt, |_| inv);
                 world.apply_force(a, 0.5 * f, pa, true)?;
                 world.apply_force(b, 0.5 * f, pb, true)?;
             }
         }
     }
     Ok(())
+}
+
+/// [`face_force`] with each component capped so that one step of it at most stops the face
+/// along that direction; `inv_mass_along(d)` is the face point's inverse effective mass along `d`.
+fn capped_face_force(
+    def: &DragDef,
+    tangent: Vec2,
+    length: f32,
+    velocity: Vec2,
+    dt: f32,
+    inv_mass_along: impl Fn(Vec2) -> f32,
+) -> Vec2 {
+    let normal = Vec2::new(-tangent.y, tangent.x);
+    let f = face_force(def, tangent, length, velocity);
+    let cap = |d: Vec2| {
+        let fd = f.dot(d);
+        let inv = inv_mass_along(d);
+        if inv > 0.0 {
+            let stop = velocity.dot(d).abs() / (inv * dt);
+            fd.clamp(-stop, stop)
+        } else {
+            fd
+        }
+    };
+    cap(tangent) * tangent + cap(normal) * normal
 }
 
 #[cfg(test)]
@@ -149,9 +192,9 @@ impl crate::environment::Environment for DragEnvironment {
         &mut self,
         world: &mut World,
         _swimmer: &crate::swimmer::Swimmer,
-        _dt: f32,
+        dt: f32,
     ) -> crate::EnvResult<()> {
-        apply_drag(&self.def, &self.faces, world)?;
+        apply_drag(&self.def, &self.faces, world, dt)?;
         Ok(())
     }
 

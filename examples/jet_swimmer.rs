@@ -1,0 +1,89 @@
+//! The jet-propelled swimmer: straight travel (both chambers) and turns (one chamber), in the
+//! tank and under drag, plus a drag run with a stroke that closes faster than it opens. Prints
+//! speed and turning rate and writes one CSV trajectory per run.
+//!
+//! `cargo run --release --example jet_swimmer -- [--duration 10] [--out out/jet_swimmer] [--side 20]`
+
+use clap::Parser;
+use rayon::prelude::*;
+use shoal::env::SwimmerSpec;
+use shoal::experiments::{gait_table, run_gait, EnvChoice, GaitRun};
+use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
+use shoal::swimmers::StrokeShape;
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+struct Args {
+    /// Simulated time per run, s.
+    #[arg(long, default_value_t = 10.0)]
+    duration: f64,
+    /// Output folder.
+    #[arg(long, default_value = "out/jet_swimmer")]
+    out: PathBuf,
+    /// Unused (the runs are deterministic); accepted for a uniform interface.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Tank side, m.
+    #[arg(long, default_value_t = 20.0)]
+    side: f32,
+}
+
+fn jet(stroke: JetStroke, shape: StrokeShape) -> SwimmerSpec {
+    SwimmerSpec::Jet {
+        body: JetSwimmerDef::default(),
+        controller: JetController {
+            stroke,
+            shape,
+            ..JetController::default()
+        },
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    std::fs::create_dir_all(&args.out)?;
+    let tank = EnvChoice::Tank(args.side);
+    let sine = StrokeShape::Sine;
+    // The opening follows shape(45 t): the falling half closes the chambers. A contraction
+    // fraction of 0.25 closes three times faster than it opens.
+    let fast_close = StrokeShape::Asymmetric {
+        contraction_fraction: 0.25,
+    };
+    let runs = vec![
+        ("straight_tank", jet(JetStroke::Both, sine), tank),
+        ("right_chamber_tank", jet(JetStroke::RightOnly, sine), tank),
+        ("left_chamber_tank", jet(JetStroke::LeftOnly, sine), tank),
+        ("straight_drag", jet(JetStroke::Both, sine), EnvChoice::Drag),
+        (
+            "right_chamber_drag",
+            jet(JetStroke::RightOnly, sine),
+            EnvChoice::Drag,
+        ),
+        (
+            "fast_close_drag",
+            jet(JetStroke::Both, fast_close),
+            EnvChoice::Drag,
+        ),
+    ];
+    let runs: Vec<GaitRun> = runs
+        .into_iter()
+        .map(|(name, spec, env)| GaitRun {
+            name: name.into(),
+            spec,
+            env,
+        })
+        .collect();
+    println!(
+        "{} runs of {} s (0.7 s unactuated start) ...",
+        runs.len(),
+        args.duration
+    );
+    let results = runs
+        .par_iter()
+        .map(|r| run_gait(r, args.duration, 0.7, &args.out))
+        .collect::<Result<Vec<_>, _>>()?;
+    let table = gait_table(&results);
+    println!("{table}");
+    std::fs::write(args.out.join("table.md"), table)?;
+    Ok(())
+}
