@@ -5,9 +5,8 @@
 //! `cargo run --release --example jet_swimmer -- [--duration 10] [--out out/jet_swimmer] [--side 20]`
 
 use clap::Parser;
-use rayon::prelude::*;
 use shoal::env::SwimmerSpec;
-use shoal::experiments::{gait_table, run_gait, EnvChoice, GaitRun};
+use shoal::experiments::{run_gait_table, EnvChoice};
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::StrokeShape;
 use std::path::PathBuf;
@@ -41,7 +40,6 @@ fn jet(stroke: JetStroke, shape: StrokeShape) -> SwimmerSpec {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
-    std::fs::create_dir_all(&args.out)?;
     let tank = EnvChoice::Tank(args.side);
     let sine = StrokeShape::Sine;
     // The opening follows shape(45 t): the falling half closes the chambers. A contraction
@@ -65,25 +63,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             EnvChoice::Drag,
         ),
     ];
-    let runs: Vec<GaitRun> = runs
-        .into_iter()
-        .map(|(name, spec, env)| GaitRun {
-            name: name.into(),
-            spec,
-            env,
-        })
-        .collect();
-    println!(
-        "{} runs of {} s (0.7 s unactuated start) ...",
-        runs.len(),
-        args.duration
-    );
-    let results = runs
-        .par_iter()
-        .map(|r| run_gait(r, args.duration, 0.7, &args.out))
-        .collect::<Result<Vec<_>, _>>()?;
-    let table = gait_table(&results);
-    println!("{table}");
-    std::fs::write(args.out.join("table.md"), table)?;
+    run_gait_table(runs, args.duration, &args.out)?;
     Ok(())
 }

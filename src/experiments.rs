@@ -2,11 +2,39 @@
 //! in one environment, stream its trajectory to CSV, and summarise it as a table row.
 
 use glam::Vec2;
+use rayon::prelude::*;
+use shoal_env::TriangleControl;
 use shoal_env::{
     run_recorded, DragDef, DragEnvironment, EnvResult, Environment, NoFluid, Recorder, RunSummary,
     Simulation, StepSettings, SwimmerSpec, Tank, TankDef,
 };
+use shoal_swimmers::triangle::TriangleSwimmerDef;
+use shoal_swimmers::{Pacemaker, SideDrive, StrokeShape};
 use std::path::Path;
+
+/// The triangular swimmer with an open-loop gait: 0.5 m strokes on both sides with phases
+/// `phase_left`, `phase_right` (rad), at `angular_frequency` (rad/s), of waveform `shape`.
+pub fn open_loop_gait(
+    phase_left: f32,
+    phase_right: f32,
+    angular_frequency: f32,
+    shape: StrokeShape,
+) -> SwimmerSpec {
+    SwimmerSpec::Triangle {
+        body: TriangleSwimmerDef::default(),
+        pacemaker: Pacemaker {
+            angular_frequency,
+            shape,
+            ..Pacemaker::default()
+        },
+        control: TriangleControl::OpenLoop(SideDrive {
+            amplitude_left: 0.5,
+            amplitude_right: 0.5,
+            phase_left,
+            phase_right,
+        }),
+    }
+}
 
 /// Which environment a run uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,6 +128,36 @@ pub fn run_gait(
         turning_rate: (summary.final_heading - at_start.pose.heading) / active,
         summary,
     })
+}
+
+/// Runs every `(name, spec, environment)` in parallel for `duration` s (rates after the 0.7 s
+/// start), prints the table and writes it to `out/table.md` beside the per-run CSVs.
+pub fn run_gait_table(
+    runs: Vec<(&str, SwimmerSpec, EnvChoice)>,
+    duration: f64,
+    out: &Path,
+) -> Result<Vec<GaitResult>, Box<dyn std::error::Error>> {
+    std::fs::create_dir_all(out)?;
+    let runs: Vec<GaitRun> = runs
+        .into_iter()
+        .map(|(name, spec, env)| GaitRun {
+            name: name.into(),
+            spec,
+            env,
+        })
+        .collect();
+    println!(
+        "{} runs of {duration} s (0.7 s unactuated start) ...",
+        runs.len()
+    );
+    let results = runs
+        .par_iter()
+        .map(|r| run_gait(r, duration, 0.7, out))
+        .collect::<Result<Vec<_>, _>>()?;
+    let table = gait_table(&results);
+    println!("{table}");
+    std::fs::write(out.join("table.md"), table)?;
+    Ok(results)
 }
 
 /// A Markdown table of gait results.

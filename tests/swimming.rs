@@ -4,10 +4,9 @@
 use glam::Vec2;
 use shoal_env::{
     run_recorded, DragDef, DragEnvironment, Environment, NoFluid, Recorder, RunSummary, Simulation,
-    StepSettings, SwimmerSpec, Tank, TankDef, TriangleControl,
+    StepSettings, SwimmerSpec, Tank, TankDef,
 };
-use shoal_swimmers::triangle::TriangleSwimmerDef;
-use shoal_swimmers::{Pacemaker, SideDrive, StrokeShape};
+use shoal_swimmers::StrokeShape;
 
 const FRAC_PI_2: f32 = std::f32::consts::FRAC_PI_2;
 
@@ -17,20 +16,7 @@ fn gait(
     angular_frequency: f32,
     shape: StrokeShape,
 ) -> SwimmerSpec {
-    SwimmerSpec::Triangle {
-        body: TriangleSwimmerDef::default(),
-        pacemaker: Pacemaker {
-            angular_frequency,
-            shape,
-            ..Pacemaker::default()
-        },
-        control: TriangleControl::OpenLoop(SideDrive {
-            amplitude_left: 0.5,
-            amplitude_right: 0.5,
-            phase_left,
-            phase_right,
-        }),
-    }
+    shoal::experiments::open_loop_gait(phase_left, phase_right, angular_frequency, shape)
 }
 
 fn tank(side: f32) -> Box<dyn Environment> {
