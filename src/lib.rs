@@ -1,9 +1,8 @@
-//! shoal: soft-bodied swimmers in particle-based fluids.
-//!
-//! This facade re-exports the workspace crates.
+#![doc = include_str!("../README.md")]
 
 pub use shoal_env as env;
 pub use shoal_particles as particles;
+pub use shoal_render as render;
 pub use shoal_rigid as rigid;
 pub use shoal_swimmers as swimmers;
 
