@@ -8,6 +8,7 @@ use shoal_rigid::{BodyHandle, RigidResult, World};
 
 /// Coefficients of the drag model.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct DragDef {
     /// Fluid density ρ in `λ_T = ½ ρ C l`, kg/m² (1 in the paper; only scales the forces).
     pub density: f32,

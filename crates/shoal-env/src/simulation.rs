@@ -11,7 +11,7 @@ use shoal_rigid::World;
 
 /// Time stepping and solver settings of a run; defaults are the paper's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct StepSettings {
     /// Time step, s (1 ms).
     pub dt: f32,

@@ -19,21 +19,26 @@ pub enum TriangleControl {
 
 /// What to build and how to drive it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum SwimmerSpec {
     /// The pseudo-soft triangular swimmer.
     Triangle {
-        /// Morphology.
+        /// Morphology (the paper's when omitted from a scenario).
+        #[serde(default)]
         body: TriangleSwimmerDef,
-        /// Pacemaker (frequency, waveform, start time).
+        /// Pacemaker (frequency, waveform, start time; the paper's when omitted).
+        #[serde(default)]
         pacemaker: Pacemaker,
         /// Modulation of the pacemaker.
         control: TriangleControl,
     },
     /// The jet-propelled swimmer.
     Jet {
-        /// Morphology.
+        /// Morphology (the paper's when omitted from a scenario).
+        #[serde(default)]
         body: JetSwimmerDef,
-        /// Stroke and PI joint control.
+        /// Stroke and PI joint control (the paper's when omitted).
+        #[serde(default)]
         controller: JetController,
     },
 }

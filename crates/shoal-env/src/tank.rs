@@ -21,7 +21,7 @@ pub fn paper_water() -> ParticleSystemDef {
 
 /// A walled square tank.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct TankDef {
     /// Interior side length, m (20 m in the paper's performance runs).
     pub side: f32,

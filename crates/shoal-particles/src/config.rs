@@ -29,7 +29,7 @@ pub enum SolverMode {
 /// A particle system: water particles of one size and density (liquidfun's
 /// `b2ParticleSystemDef`, plain water only).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ParticleSystemDef {
     /// Particle radius, m (liquidfun default 1.0; the paper uses 0.125).
     pub radius: f32,

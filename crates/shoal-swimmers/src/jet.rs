@@ -14,6 +14,7 @@ use shoal_rigid::{
 
 /// Parameters of the jet swimmer; defaults are the paper's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct JetSwimmerDef {
     /// Length of each triangle's two long sides, m.
     pub long_side: f32,
@@ -231,6 +232,7 @@ impl JetSwimmerDef {
 /// (SPEC.md §4: 0.9 and 45 rad/s), and a PI speed controller per chamber that drives the hinge
 /// motor so the joint angle tracks it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct JetController {
     /// Stroke amplitude as a fraction of `alpha_r` (0.9).
     pub amplitude_fraction: f32,

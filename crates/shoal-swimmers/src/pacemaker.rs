@@ -5,6 +5,7 @@ use std::f32::consts::{PI, TAU};
 
 /// Amplitude and phase of the two actuated sides for one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SideDrive {
     /// Left-side stroke amplitude, m.
     pub amplitude_left: f32,
@@ -56,6 +57,7 @@ impl StrokeShape {
 ///
 /// The paper prints `base + A + sin(...)`; SPEC.md reads it as `A * sin(...)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Pacemaker {
     /// Rest length of an actuated side when unactuated, m (the swimmer's side length, 2 m).
     pub base_length: f32,

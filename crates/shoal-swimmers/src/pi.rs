@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 /// PI controller: `output = kp * e + ki * ∫e dt`, clamped to `±max_output`, with the integral
 /// frozen while the output saturates (conditional integration, to avoid wind-up).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PiController {
     /// Proportional gain (output units per error unit; 1/s for angle → motor speed).
     pub kp: f32,

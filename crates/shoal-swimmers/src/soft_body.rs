@@ -14,6 +14,7 @@ use shoal_rigid::{
 
 /// Spring of one edge of the structure.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EdgeSpring {
     /// Natural frequency of the edge's spring, Hz.
     pub frequency_hz: f32,
@@ -36,6 +37,7 @@ pub struct EdgeDef {
 
 /// Geometry and mass of a skin scale (SPEC.md §3 defaults).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ScaleDef {
     /// Length along the face, m.
     pub length: f32,

@@ -23,6 +23,7 @@ pub const BACK_SIDE: usize = 2;
 
 /// Parameters of the triangular swimmer; defaults are the paper's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TriangleSwimmerDef {
     /// Side length at rest, m.
     pub side: f32,
