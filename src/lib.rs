@@ -2,6 +2,8 @@
 //!
 //! This facade re-exports the workspace crates.
 
+pub mod runner;
+
 pub use shoal_env as env;
 pub use shoal_particles as particles;
 pub use shoal_rigid as rigid;
