@@ -125,7 +125,7 @@ fn validate(files: &[PathBuf]) -> ExitCode {
     for f in files {
         match Scenario::load(f) {
             Ok(s) => println!(
-                "{}: ok ({} runs of {} s, {} environment)",
+                "{}: ok ({} run(s) of {} s, {} environment)",
                 f.display(),
                 s.run_count(),
                 s.duration,
