@@ -195,3 +195,23 @@ fn explicit_starts_and_run_building() {
         "more runs than listed starts"
     );
 }
+
+#[test]
+fn the_documented_example_is_a_valid_scenario() {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md")).unwrap();
+    let start = doc
+        .find("```ron\n")
+        .expect("docs/cli.md has a ```ron example")
+        + 7;
+    let end = start + doc[start..].find("```").unwrap();
+    let s =
+        Scenario::parse(&doc[start..end], "docs/cli.md example").unwrap_or_else(|e| panic!("{e}"));
+    let shipped =
+        Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/tank_swimmer_b.ron"))
+            .unwrap();
+    // The example spells out tank_swimmer_b with comments: same runs.
+    assert_eq!(s.starts(), shipped.starts());
+    assert_eq!(s.environment, shipped.environment);
+    assert_eq!(s.swimmer, shipped.swimmer);
+}
