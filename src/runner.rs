@@ -133,11 +133,16 @@ pub fn write_atomic(path: &Path, text: &str) -> RunnerResult<()> {
     std::fs::rename(&tmp, path).map_err(io_err(path))
 }
 
-/// A finished run's record in `dir`, if its file is there and belongs to this scenario.
+/// A finished run's record in `dir`, if its file and trajectory are there and it belongs to
+/// this scenario.
 pub fn finished_run(dir: &Path, index: usize, scenario: &Scenario) -> Option<RunRecord> {
     let text = std::fs::read_to_string(dir.join(format!("{}.json", run_stem(index)))).ok()?;
     let record: RunRecord = serde_json::from_str(&text).ok()?;
-    (record.index == index && record.summary.steps == scenario.steps()).then_some(record)
+    // A result without its trajectory is not worth keeping: the run is redone.
+    let complete = record.index == index
+        && record.summary.steps == scenario.steps()
+        && dir.join(&record.trajectory).is_file();
+    complete.then_some(record)
 }
 
 /// Makes `dir` and records `scenario` in it, or checks it matches the one recorded.
