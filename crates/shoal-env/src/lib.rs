@@ -1,10 +1,12 @@
-//! Environments (tank, drag, no fluid), the coupled world step and run records for shoal.
+//! Environments (tank, particle cloud, mobile tank, drag, no fluid), the coupled world step and run records for shoal.
 //!
 //! The step order lives in one place, [`Simulation::step`].
 
+pub mod cloud;
 pub mod drag;
 pub mod environment;
 pub mod error;
+pub mod mobile_tank;
 pub mod no_fluid;
 pub mod record;
 pub mod run;
@@ -12,9 +14,11 @@ pub mod simulation;
 pub mod swimmer;
 pub mod tank;
 
+pub use cloud::{swimmer_length, ParticleCloud, ParticleCloudDef};
 pub use drag::{DragDef, DragEnvironment};
 pub use environment::Environment;
 pub use error::{EnvError, EnvResult};
+pub use mobile_tank::{MobileTank, MobileTankDef};
 pub use no_fluid::NoFluid;
 pub use record::{Recorder, Sample};
 pub use run::{run_recorded, RunSummary};

@@ -1,0 +1,406 @@
+//! The particle cloud (SPEC.md §2; the paper's "reduced particle-based simulation"): water only
+//! in a square centred on the swimmer and moving with it, held by a weak inward force, with one
+//! particle a step exchanged from a random place to just outside the edge the swimmer swims
+//! towards, which induces a current against the swimmer's motion.
+
+use crate::environment::Environment;
+use crate::error::{invalid, EnvResult};
+use crate::swimmer::Swimmer;
+use crate::tank::{clear_swimmer_volume, paper_water};
+use glam::Vec2;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+use shoal_particles::{ParticleGroupDef, ParticleSystem, ParticleSystemDef};
+use shoal_rigid::{PolygonShape, Shape, World};
+
+/// The particle cloud's parameters; defaults are the paper's behaviour.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ParticleCloudDef {
+    /// Side of the confining square, m. `None` sizes it from the swimmer: its length plus
+    /// `reach_body_lengths` body lengths on each side (8 m for the 2 m triangle).
+    pub side: Option<f32>,
+    /// How far the swimmer's influence on the water reaches beyond its faces, body lengths
+    /// (1.5: it falls to almost nil there, SPEC.md §2).
+    pub reach_body_lengths: f32,
+    /// Area the water is created over, as a multiple of the confining square's area (2: the
+    /// paper confines the cloud to about half the area it is created in, to raise pressure).
+    pub creation_area_ratio: f32,
+    /// Identical overlapping water groups created (2, as in the tank).
+    pub groups: u32,
+    /// Inward acceleration per metre a particle is beyond the boundary, 1/s² (applied per
+    /// axis). Weak by design: it must hold the block together without stirring the water.
+    pub restoring_stiffness: f32,
+    /// Largest inward restoring acceleration of the spring part, m/s² (bounds the push on far
+    /// strays).
+    pub max_restoring_acceleration: f32,
+    /// Damping rate of the outward velocity of particles beyond the boundary, 1/s (inward
+    /// motion is left alone, so injected particles drift in freely). Without it the spray of
+    /// the two groups' violent start (SPEC.md §1: kicks near 50 m/s) outruns any weak spring.
+    pub restoring_damping: f32,
+    /// Particles deleted at random and re-created in front each step (1 in the paper).
+    pub exchanges_per_step: u32,
+    /// How far outside the boundary new particles are created, m.
+    pub injection_offset: f32,
+    /// Time constant of the swimmer-velocity average that picks the leading edges, s (several
+    /// stroke periods, so the choice follows travel, not the stroke).
+    pub velocity_time_constant: f32,
+    /// Below this averaged swimmer speed, m/s, the injection edge is chosen uniformly.
+    pub min_heading_speed: f32,
+    /// Particles farther than this beyond the boundary, m, are deleted as strays.
+    pub stray_margin: f32,
+    /// Extra injections per step, beyond the exchanges, that replace deleted strays until the
+    /// count is back to its initial value.
+    pub max_refill_per_step: u32,
+    /// The colour tag of new particles alternates every this many injections.
+    pub band_injections: u32,
+    /// Colour tag of the water created at setup.
+    pub water_color: u32,
+    /// The two alternating colour tags of injected particles.
+    pub band_colors: [u32; 2],
+    /// Seed of the exchange RNG (which particle, which edge, where on it).
+    pub seed: u64,
+    /// The water.
+    pub water: ParticleSystemDef,
+}
+
+impl Default for ParticleCloudDef {
+    fn default() -> Self {
+        ParticleCloudDef {
+            side: None,
+            reach_body_lengths: 1.5,
+            creation_area_ratio: 2.0,
+            groups: 2,
+            restoring_stiffness: 20.0,
+            max_restoring_acceleration: 20.0,
+            restoring_damping: 20.0,
+            exchanges_per_step: 1,
+            injection_offset: 0.25,
+            velocity_time_constant: 0.25,
+            min_heading_speed: 0.01,
+            stray_margin: 3.0,
+            max_refill_per_step: 4,
+            band_injections: 250,
+            water_color: 0,
+            band_colors: [1, 2],
+            seed: 0,
+            water: paper_water(),
+        }
+    }
+}
+
+fn positive(field: &'static str, v: f32) -> EnvResult<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be finite and > 0"))
+    }
+}
+
+fn non_negative(field: &'static str, v: f32) -> EnvResult<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be finite and >= 0"))
+    }
+}
+
+impl ParticleCloudDef {
+    /// Checks the numbers.
+    pub fn validate(&self) -> EnvResult<()> {
+        if let Some(side) = self.side {
+            positive("ParticleCloudDef.side", side)?;
+        }
+        non_negative(
+            "ParticleCloudDef.reach_body_lengths",
+            self.reach_body_lengths,
+        )?;
+        if !(self.creation_area_ratio.is_finite() && self.creation_area_ratio >= 1.0) {
+            return Err(invalid(
+                "ParticleCloudDef.creation_area_ratio",
+                self.creation_area_ratio,
+                "must be finite and >= 1",
+            ));
+        }
+        if self.groups == 0 {
+            return Err(invalid(
+                "ParticleCloudDef.groups",
+                self.groups,
+                "must be >= 1",
+            ));
+        }
+        positive(
+            "ParticleCloudDef.restoring_stiffness",
+            self.restoring_stiffness,
+        )?;
+        positive(
+            "ParticleCloudDef.max_restoring_acceleration",
+            self.max_restoring_acceleration,
+        )?;
+        non_negative("ParticleCloudDef.restoring_damping", self.restoring_damping)?;
+        if self.restoring_damping * 0.02 > 1.0 {
+            // Explicit damping overshoots when rate * dt > 1; 0.02 s is the largest step.
+            return Err(invalid(
+                "ParticleCloudDef.restoring_damping",
+                self.restoring_damping,
+                "must be <= 50 1/s (explicit damping is stable only for rate * dt <= 1)",
+            ));
+        }
+        non_negative("ParticleCloudDef.injection_offset", self.injection_offset)?;
+        positive(
+            "ParticleCloudDef.velocity_time_constant",
+            self.velocity_time_constant,
+        )?;
+        non_negative("ParticleCloudDef.min_heading_speed", self.min_heading_speed)?;
+        positive("ParticleCloudDef.stray_margin", self.stray_margin)?;
+        if self.stray_margin <= self.injection_offset {
+            return Err(invalid(
+                "ParticleCloudDef.stray_margin",
+                self.stray_margin,
+                "must exceed injection_offset (new particles would be strays)",
+            ));
+        }
+        if self.band_injections == 0 {
+            return Err(invalid(
+                "ParticleCloudDef.band_injections",
+                self.band_injections,
+                "must be >= 1",
+            ));
+        }
+        self.water.validate()?;
+        Ok(())
+    }
+}
+
+/// Largest extent of the swimmer's fixtures (axis-aligned bounding box), m: its body length
+/// for sizing environments.
+pub fn swimmer_length(world: &World, swimmer: &Swimmer) -> f32 {
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for b in swimmer.bodies() {
+        for &f in world.body(b).fixtures() {
+            let aabb = world.fixture(f).aabb();
+            lo = lo.min(aabb.lower);
+            hi = hi.max(aabb.upper);
+        }
+    }
+    let d = hi - lo;
+    if d.is_finite() {
+        d.max_element()
+    } else {
+        0.0
+    }
+}
+
+/// Exponential average of the swimmer's velocity from its centre's steps.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct VelocityAverage {
+    last: Option<Vec2>,
+    /// The average, m/s.
+    pub(crate) value: Vec2,
+}
+
+impl VelocityAverage {
+    pub(crate) fn update(&mut self, center: Vec2, dt: f32, time_constant: f32) {
+        if let Some(last) = self.last {
+            let a = (dt / time_constant).min(1.0);
+            self.value += a * ((center - last) / dt - self.value);
+        }
+        self.last = Some(center);
+    }
+}
+
+/// The particle cloud environment.
+pub struct ParticleCloud {
+    /// Its definition.
+    pub def: ParticleCloudDef,
+    fluid: ParticleSystem,
+    rng: Pcg64,
+    side: f32,
+    center: Vec2,
+    velocity: VelocityAverage,
+    target_count: usize,
+    injections: u64,
+    strays_deleted: u64,
+}
+
+impl ParticleCloud {
+    /// A cloud from `def` (water is created at setup, around the swimmer).
+    pub fn new(def: ParticleCloudDef) -> EnvResult<ParticleCloud> {
+        def.validate()?;
+        let fluid = ParticleSystem::new(def.water.clone())?;
+        let rng = Pcg64::seed_from_u64(def.seed);
+        Ok(ParticleCloud {
+            def,
+            fluid,
+            rng,
+            side: 0.0,
+            center: Vec2::ZERO,
+            velocity: VelocityAverage::default(),
+            target_count: 0,
+            injections: 0,
+            strays_deleted: 0,
+        })
+    }
+
+    /// Side of the confining square, m (known after setup).
+    pub fn side(&self) -> f32 {
+        self.side
+    }
+
+    /// Centre of the confining square, m (the swimmer's centre at the last upkeep).
+    pub fn center(&self) -> Vec2 {
+        self.center
+    }
+
+    /// Live particle count the cloud keeps (its count after setup).
+    pub fn target_count(&self) -> usize {
+        self.target_count
+    }
+
+    /// Particles injected so far.
+    pub fn injections(&self) -> u64 {
+        self.injections
+    }
+
+    /// Strays deleted so far.
+    pub fn strays_deleted(&self) -> u64 {
+        self.strays_deleted
+    }
+
+    /// The averaged swimmer velocity that picks the injection edge, m/s.
+    pub fn swimmer_velocity(&self) -> Vec2 {
+        self.velocity.value
+    }
+
+    /// Pushes particles beyond the boundary inwards, and deletes strays; returns how many
+    /// strays were deleted.
+    fn restore(&mut self, dt: f32) -> usize {
+        let d = &self.def;
+        let h = 0.5 * self.side;
+        let stray = h + d.stray_margin;
+        let live_before = self.fluid.live_count();
+        for slot in 0..self.fluid.len() {
+            let u = self.fluid.positions()[slot] - self.center;
+            if u.x.abs() > stray || u.y.abs() > stray {
+                // Destroying twice is a no-op, so a zombie slot costs nothing here.
+                let handle = self.fluid.handle(slot);
+                let _ = self.fluid.destroy_particle(handle);
+                continue;
+            }
+            let excess = Vec2::new(
+                (u.x.abs() - h).max(0.0) * u.x.signum(),
+                (u.y.abs() - h).max(0.0) * u.y.signum(),
+            );
+            if excess != Vec2::ZERO {
+                let spring = (-d.restoring_stiffness * excess)
+                    .clamp_length_max(d.max_restoring_acceleration);
+                let v = self.fluid.velocities()[slot];
+                // Outward velocity along each axis on which the particle is outside.
+                let outward = Vec2::new(
+                    if excess.x * v.x > 0.0 { v.x } else { 0.0 },
+                    if excess.y * v.y > 0.0 { v.y } else { 0.0 },
+                );
+                let a = spring - d.restoring_damping * outward;
+                self.fluid.add_velocity_at(slot, a * dt);
+            }
+        }
+        let deleted = live_before - self.fluid.live_count();
+        self.strays_deleted += deleted as u64;
+        deleted
+    }
+
+    /// Deletes one live particle chosen at random (a few tries past zombies).
+    fn delete_random(&mut self) {
+        let n = self.fluid.len();
+        if n == 0 {
+            return;
+        }
+        for _ in 0..8 {
+            let slot = self.rng.gen_range(0..n);
+            let handle = self.fluid.handle(slot);
+            if self.fluid.destroy_particle(handle).is_ok() {
+                return;
+            }
+        }
+    }
+
+    /// Creates one particle just outside an edge the swimmer is moving towards.
+    fn inject(&mut self) -> EnvResult<()> {
+        let d = &self.def;
+        let v = self.velocity.value;
+        let (ax, ay) = (v.x.abs(), v.y.abs());
+        let normal = if ax + ay < d.min_heading_speed {
+            [Vec2::X, Vec2::Y, -Vec2::X, -Vec2::Y][self.rng.gen_range(0..4)]
+        } else if self.rng.gen::<f32>() * (ax + ay) < ax {
+            Vec2::new(v.x.signum(), 0.0)
+        } else {
+            Vec2::new(0.0, v.y.signum())
+        };
+        let h = 0.5 * self.side;
+        let along = self.rng.gen_range(-h..h);
+        let tangent = normal.perp();
+        let p = self.center + (h + d.injection_offset) * normal + along * tangent;
+        let band = (self.injections / d.band_injections as u64) % 2;
+        let color = d.band_colors[band as usize];
+        self.fluid.create_particle(p, Vec2::ZERO, color)?;
+        self.injections += 1;
+        Ok(())
+    }
+}
+
+impl Environment for ParticleCloud {
+    fn name(&self) -> &'static str {
+        "cloud"
+    }
+
+    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+        let length = swimmer_length(world, swimmer);
+        let d = &self.def;
+        self.side = d
+            .side
+            .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
+        if !(self.side.is_finite() && self.side > 0.0) {
+            return Err(invalid(
+                "ParticleCloudDef.side",
+                self.side,
+                "sized from the swimmer, came out non-positive",
+            ));
+        }
+        self.center = swimmer.pose(world).center;
+        let created = self.side * d.creation_area_ratio.sqrt();
+        let shape = Shape::Polygon(PolygonShape::new_box(0.5 * created, 0.5 * created)?);
+        for _ in 0..d.groups {
+            let mut group = ParticleGroupDef::new(shape, self.center);
+            group.color = d.water_color;
+            self.fluid.create_group(&group)?;
+        }
+        clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        self.target_count = self.fluid.live_count();
+        Ok(())
+    }
+
+    fn prepare_step(&mut self, world: &mut World, swimmer: &Swimmer, dt: f32) -> EnvResult<()> {
+        self.center = swimmer.pose(world).center;
+        self.velocity
+            .update(self.center, dt, self.def.velocity_time_constant);
+        self.restore(dt);
+        for _ in 0..self.def.exchanges_per_step {
+            self.delete_random();
+            self.inject()?;
+        }
+        let missing = self.target_count.saturating_sub(self.fluid.live_count());
+        for _ in 0..missing.min(self.def.max_refill_per_step as usize) {
+            self.inject()?;
+        }
+        Ok(())
+    }
+
+    fn fluid(&self) -> Option<&ParticleSystem> {
+        Some(&self.fluid)
+    }
+
+    fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
+        Some(&mut self.fluid)
+    }
+}

@@ -1,0 +1,266 @@
+//! The mobile tank (SPEC.md §2, the paper's Figure 16): a small walled tank that follows the
+//! swimmer and holds pressure like the full tank; water that the trailing wall would sweep up
+//! is re-created at the leading wall, so the water stays still in the world while the tank
+//! slides over it (a current relative to the tank, none relative to still water around the
+//! swimmer).
+//!
+//! How the walls move. Two options exist, and they differ in what the particle solver sees:
+//! - a kinematic wall body given a velocity: liquidfun's anti-tunnelling ray starts at the
+//!   particle carried along with the body's motion over the previous step (`xf · xf0⁻¹ · p`),
+//!   and the body-contact damping sees the wall's velocity, so the trailing wall physically
+//!   pushes the water ahead of it — a piston that drags a current along with the swimmer;
+//! - a static wall body teleported with `set_transform`, which sets both transforms: no sweep,
+//!   no wall velocity, the walls are a frame and not a piston.
+//!
+//! The tank's walls are not physical objects moving through the water; they stand for the
+//! still water beyond them. So we teleport, and make the teleport safe by recycling first:
+//! every particle the trailing wall's new position leaves outside the interior is moved by one
+//! tank side into the strip the leading wall has just vacated (a periodic wrap in the tank's
+//! frame, exact for any displacement below the wall thickness). Steps move the tank by well
+//! under liquidfun's 5 mm linear slop (0.3 m/s × 1 ms = 0.3 mm), so a particle resting on a
+//! wall face is never jumped over; the follower's time constant bounds the step further.
+
+use crate::cloud::swimmer_length;
+use crate::environment::Environment;
+use crate::error::{invalid, EnvResult};
+use crate::swimmer::Swimmer;
+use crate::tank::{build_walls, clear_swimmer_volume, paper_water};
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+use shoal_particles::{ParticleGroupDef, ParticleSystem, ParticleSystemDef};
+use shoal_rigid::{BodyHandle, PolygonShape, Shape, World};
+
+/// The mobile tank's parameters; defaults follow the paper's tank.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MobileTankDef {
+    /// Interior side, m. `None` sizes it from the swimmer: its length plus
+    /// `reach_body_lengths` body lengths on each side (8 m for the triangle, 12 m for the jet).
+    pub side: Option<f32>,
+    /// How far the swimmer's influence on the water reaches beyond its faces, body lengths
+    /// (1.5, SPEC.md §2).
+    pub reach_body_lengths: f32,
+    /// Wall thickness, m.
+    pub wall_thickness: f32,
+    /// Identical overlapping water groups filling the interior (2, as in the tank).
+    pub groups: u32,
+    /// Time constant of the tank centre's first-order follow of the swimmer's centre, s.
+    /// Several stroke periods, so the walls follow travel, not the stroke's wobble.
+    pub follow_time_constant: f32,
+    /// Largest distance the tank moves in one step, m (below liquidfun's 5 mm linear slop, so
+    /// a teleport never jumps a wall over a particle resting on it).
+    pub max_step_displacement: f32,
+    /// Particles farther than this outside the interior, m (that is, deep in or beyond a
+    /// wall), are deleted as strays.
+    pub stray_margin: f32,
+    /// The water.
+    pub water: ParticleSystemDef,
+}
+
+impl Default for MobileTankDef {
+    fn default() -> Self {
+        MobileTankDef {
+            side: None,
+            reach_body_lengths: 1.5,
+            wall_thickness: 1.0,
+            groups: 2,
+            follow_time_constant: 0.25,
+            max_step_displacement: 0.004,
+            stray_margin: 0.5,
+            water: paper_water(),
+        }
+    }
+}
+
+fn positive(field: &'static str, v: f32) -> EnvResult<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be finite and > 0"))
+    }
+}
+
+impl MobileTankDef {
+    /// Checks the numbers.
+    pub fn validate(&self) -> EnvResult<()> {
+        if let Some(side) = self.side {
+            positive("MobileTankDef.side", side)?;
+        }
+        if !(self.reach_body_lengths.is_finite() && self.reach_body_lengths >= 0.0) {
+            return Err(invalid(
+                "MobileTankDef.reach_body_lengths",
+                self.reach_body_lengths,
+                "must be finite and >= 0",
+            ));
+        }
+        positive("MobileTankDef.wall_thickness", self.wall_thickness)?;
+        if self.groups == 0 {
+            return Err(invalid("MobileTankDef.groups", self.groups, "must be >= 1"));
+        }
+        positive(
+            "MobileTankDef.follow_time_constant",
+            self.follow_time_constant,
+        )?;
+        positive(
+            "MobileTankDef.max_step_displacement",
+            self.max_step_displacement,
+        )?;
+        if self.max_step_displacement >= self.wall_thickness {
+            return Err(invalid(
+                "MobileTankDef.max_step_displacement",
+                self.max_step_displacement,
+                "must be below wall_thickness",
+            ));
+        }
+        positive("MobileTankDef.stray_margin", self.stray_margin)?;
+        self.water.validate()?;
+        Ok(())
+    }
+}
+
+/// The mobile tank environment.
+pub struct MobileTank {
+    /// Its definition.
+    pub def: MobileTankDef,
+    fluid: ParticleSystem,
+    walls: Option<BodyHandle>,
+    side: f32,
+    center: Vec2,
+    recycled: u64,
+    strays_deleted: u64,
+}
+
+impl MobileTank {
+    /// A mobile tank from `def` (walls and water are created at setup, around the swimmer).
+    pub fn new(def: MobileTankDef) -> EnvResult<MobileTank> {
+        def.validate()?;
+        let fluid = ParticleSystem::new(def.water.clone())?;
+        Ok(MobileTank {
+            def,
+            fluid,
+            walls: None,
+            side: 0.0,
+            center: Vec2::ZERO,
+            recycled: 0,
+            strays_deleted: 0,
+        })
+    }
+
+    /// Interior side, m (known after setup).
+    pub fn side(&self) -> f32 {
+        self.side
+    }
+
+    /// Centre of the tank (its wall body's origin), m.
+    pub fn center(&self) -> Vec2 {
+        self.center
+    }
+
+    /// The wall body, once set up.
+    pub fn walls(&self) -> Option<BodyHandle> {
+        self.walls
+    }
+
+    /// Particles moved from the trailing to the leading edge so far.
+    pub fn recycled(&self) -> u64 {
+        self.recycled
+    }
+
+    /// Strays deleted so far.
+    pub fn strays_deleted(&self) -> u64 {
+        self.strays_deleted
+    }
+
+    /// Wraps the particles the tank's move by `delta` left behind its trailing walls, and
+    /// deletes strays.
+    fn recycle(&mut self, delta: Vec2) -> EnvResult<()> {
+        let h = 0.5 * self.side;
+        let stray = h + self.def.stray_margin;
+        // Slots appended by re-creation are beyond `n` and already inside.
+        let n = self.fluid.len();
+        for slot in 0..n {
+            let p = self.fluid.positions()[slot];
+            let u = p - self.center;
+            let mut shift = Vec2::ZERO;
+            for axis in 0..2 {
+                if delta[axis] > 0.0 && u[axis] < -h {
+                    shift[axis] = self.side;
+                } else if delta[axis] < 0.0 && u[axis] > h {
+                    shift[axis] = -self.side;
+                }
+            }
+            let handle = self.fluid.handle(slot);
+            if shift != Vec2::ZERO {
+                // A zombie's handle is stale: skip it rather than resurrect it.
+                if self.fluid.destroy_particle(handle).is_ok() {
+                    let v = self.fluid.velocities()[slot];
+                    let color = self.fluid.colors()[slot];
+                    self.fluid.create_particle(p + shift, v, color)?;
+                    self.recycled += 1;
+                }
+            } else if (u.x.abs() > stray || u.y.abs() > stray)
+                && self.fluid.destroy_particle(handle).is_ok()
+            {
+                self.strays_deleted += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Environment for MobileTank {
+    fn name(&self) -> &'static str {
+        "mobile_tank"
+    }
+
+    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+        let length = swimmer_length(world, swimmer);
+        let d = &self.def;
+        self.side = d
+            .side
+            .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
+        if !(self.side.is_finite() && self.side > 0.0) {
+            return Err(invalid(
+                "MobileTankDef.side",
+                self.side,
+                "sized from the swimmer, came out non-positive",
+            ));
+        }
+        self.center = swimmer.pose(world).center;
+        self.walls = Some(build_walls(
+            world,
+            self.center,
+            self.side,
+            d.wall_thickness,
+        )?);
+        let shape = Shape::Polygon(PolygonShape::new_box(0.5 * self.side, 0.5 * self.side)?);
+        for _ in 0..d.groups {
+            self.fluid
+                .create_group(&ParticleGroupDef::new(shape, self.center))?;
+        }
+        clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        Ok(())
+    }
+
+    fn prepare_step(&mut self, world: &mut World, swimmer: &Swimmer, dt: f32) -> EnvResult<()> {
+        let target = swimmer.pose(world).center;
+        let a = (dt / self.def.follow_time_constant).min(1.0);
+        let delta = (a * (target - self.center)).clamp_length_max(self.def.max_step_displacement);
+        if delta == Vec2::ZERO {
+            return Ok(());
+        }
+        self.center += delta;
+        if let Some(walls) = self.walls {
+            world.set_transform(walls, self.center, 0.0)?;
+        }
+        self.recycle(delta)
+    }
+
+    fn fluid(&self) -> Option<&ParticleSystem> {
+        Some(&self.fluid)
+    }
+
+    fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
+        Some(&mut self.fluid)
+    }
+}

@@ -1,0 +1,209 @@
+//! Quick diagnostic of the moving environments: a swimmer in the 20 m tank, the particle cloud
+//! or the mobile tank; prints speed, turn rate, particle count, the water's spread and ms/step.
+//!
+//! `cargo run --release --example cloud_probe -- --env cloud --swimmer triangle --duration 5.7`
+//!
+//! Speeds are measured from the pacemaker's start (0.7 s) to the end: forward speed along the
+//! heading at the start of actuation, and turn rate from the unwrapped heading.
+
+use clap::{Parser, ValueEnum};
+use glam::Vec2;
+use shoal::env::run::wrap_angle;
+use shoal::env::{
+    Environment, MobileTank, MobileTankDef, NoFluid, ParticleCloud, ParticleCloudDef, Simulation,
+    StepSettings, SwimmerSpec, Tank, TankDef, TriangleControl,
+};
+use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
+use shoal::swimmers::triangle::TriangleSwimmerDef;
+use shoal::swimmers::{Pacemaker, SideDrive};
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Env {
+    Tank,
+    Cloud,
+    Mobile,
+    None,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Kind {
+    Triangle,
+    JetBoth,
+    JetRight,
+    Idle,
+}
+
+#[derive(Parser, Debug)]
+struct Args {
+    #[arg(long, value_enum, default_value = "cloud")]
+    env: Env,
+    #[arg(long, value_enum, default_value = "triangle")]
+    swimmer: Kind,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 5.7)]
+    duration: f64,
+    /// Seconds between printed lines.
+    #[arg(long, default_value_t = 1.0)]
+    every: f64,
+    /// Worker threads for the fluid.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+    /// Cloud restoring stiffness, 1/s² (default: the def's).
+    #[arg(long)]
+    stiffness: Option<f32>,
+    /// Cloud restoring cap, m/s².
+    #[arg(long)]
+    cap: Option<f32>,
+    /// Cloud restoring damping, 1/s (default: the def's).
+    #[arg(long)]
+    damping: Option<f32>,
+    /// Cloud / mobile tank side, m (default: sized from the swimmer).
+    #[arg(long)]
+    side: Option<f32>,
+    /// Seed of the cloud's RNG.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+}
+
+/// Quantiles (50 %, 90 %, 99 %) of the particles' Chebyshev distance from `center`, m.
+fn radii(env: &dyn Environment, center: Vec2, buf: &mut Vec<f32>) -> [f32; 3] {
+    buf.clear();
+    if let Some(f) = env.fluid() {
+        buf.extend(
+            f.positions()
+                .iter()
+                .map(|&p| (p - center).abs().max_element()),
+        );
+    }
+    if buf.is_empty() {
+        return [0.0; 3];
+    }
+    buf.sort_by(f32::total_cmp);
+    let q = |x: f64| buf[((buf.len() - 1) as f64 * x) as usize];
+    [q(0.5), q(0.9), q(0.99)]
+}
+
+fn spread(env: &dyn Environment, center: Vec2) -> (Vec2, Vec2, Vec2) {
+    let Some(f) = env.fluid() else {
+        return (Vec2::ZERO, Vec2::ZERO, Vec2::ZERO);
+    };
+    let (mut lo, mut hi, mut sum) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN), Vec2::ZERO);
+    for &p in f.positions() {
+        lo = lo.min(p);
+        hi = hi.max(p);
+        sum += p;
+    }
+    let n = f.len().max(1) as f32;
+    (lo - center, hi - center, sum / n - center)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build_global()?;
+    let spec = match args.swimmer {
+        Kind::Triangle | Kind::Idle => SwimmerSpec::Triangle {
+            body: TriangleSwimmerDef::default(),
+            pacemaker: Pacemaker::default(),
+            control: TriangleControl::OpenLoop(SideDrive {
+                amplitude_left: if matches!(args.swimmer, Kind::Idle) {
+                    0.0
+                } else {
+                    0.5
+                },
+                amplitude_right: if matches!(args.swimmer, Kind::Idle) {
+                    0.0
+                } else {
+                    0.5
+                },
+                phase_left: 0.0,
+                phase_right: 0.0,
+            }),
+        },
+        Kind::JetBoth | Kind::JetRight => SwimmerSpec::Jet {
+            body: JetSwimmerDef::default(),
+            controller: JetController {
+                stroke: if matches!(args.swimmer, Kind::JetBoth) {
+                    JetStroke::Both
+                } else {
+                    JetStroke::RightOnly
+                },
+                ..JetController::default()
+            },
+        },
+    };
+    let env: Box<dyn Environment> = match args.env {
+        Env::Tank => Box::new(Tank::new(TankDef::default())?),
+        Env::Cloud => {
+            let mut d = ParticleCloudDef {
+                side: args.side,
+                seed: args.seed,
+                ..ParticleCloudDef::default()
+            };
+            if let Some(k) = args.stiffness {
+                d.restoring_stiffness = k;
+            }
+            if let Some(c) = args.cap {
+                d.max_restoring_acceleration = c;
+            }
+            if let Some(c) = args.damping {
+                d.restoring_damping = c;
+            }
+            Box::new(ParticleCloud::new(d)?)
+        }
+        Env::Mobile => Box::new(MobileTank::new(MobileTankDef {
+            side: args.side,
+            ..MobileTankDef::default()
+        })?),
+        Env::None => Box::new(NoFluid),
+    };
+    let settings = StepSettings::default();
+    let mut sim = Simulation::new(&spec, Vec2::ZERO, 0.0, env, Vec2::new(100.0, 0.0), settings)?;
+    let steps = (args.duration / settings.dt as f64).round() as u64;
+    let every = ((args.every / settings.dt as f64).round() as u64).max(1);
+    let start_step = (0.7 / settings.dt as f64).round() as u64;
+    let mut heading = sim.pose().heading;
+    let mut last = heading;
+    let (mut p0, mut h0, mut dir0) = (sim.pose().center, heading, Vec2::X);
+    let mut buf = Vec::new();
+    let clock = std::time::Instant::now();
+    let mut clock_start = clock;
+    println!("particles at start: {}", sim.sample().particles);
+    for i in 1..=steps {
+        sim.step()?;
+        let pose = sim.pose();
+        heading += wrap_angle(pose.heading - last);
+        last = pose.heading;
+        if i == start_step {
+            p0 = pose.center;
+            h0 = heading;
+            dir0 = Vec2::from_angle(heading);
+            clock_start = std::time::Instant::now();
+        }
+        if i % every == 0 || i == steps {
+            let (lo, hi, mean) = spread(sim.environment.as_ref(), pose.center);
+            let r = radii(sim.environment.as_ref(), pose.center, &mut buf);
+            println!(
+                "t {:5.2} s  centre ({:7.3}, {:7.3})  heading {:7.3}  n {:5}  box x [{:6.1}, {:6.1}] y [{:6.1}, {:6.1}]  mean offset ({:5.2}, {:5.2})  r50/90/99 {:.2} {:.2} {:.2}",
+                sim.time(), pose.center.x, pose.center.y, heading, sim.sample().particles,
+                lo.x, hi.x, lo.y, hi.y, mean.x, mean.y, r[0], r[1], r[2]
+            );
+        }
+    }
+    let active = (steps.saturating_sub(start_step)) as f64 * settings.dt as f64;
+    let pose = sim.pose();
+    let d = pose.center - p0;
+    println!(
+        "{:?} {:?}: forward speed {:.4} m/s, speed {:.4} m/s, turn rate {:.4} rad/s over {:.2} s; {:.3} ms/step overall, {:.3} ms/step after start",
+        args.env,
+        args.swimmer,
+        d.dot(dir0) as f64 / active,
+        d.length() as f64 / active,
+        (heading - h0) as f64 / active,
+        active,
+        1e3 * clock.elapsed().as_secs_f64() / steps as f64,
+        1e3 * clock_start.elapsed().as_secs_f64() / (steps - start_step.min(steps)).max(1) as f64,
+    );
+    Ok(())
+}
