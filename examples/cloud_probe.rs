@@ -57,6 +57,9 @@ struct Args {
     /// Cloud restoring damping, 1/s (default: the def's).
     #[arg(long)]
     damping: Option<f32>,
+    /// Cloud exchanges per step (default: the def's).
+    #[arg(long)]
+    exchanges: Option<u32>,
     /// Cloud / mobile tank side, m (default: sized from the swimmer).
     #[arg(long)]
     side: Option<f32>,
@@ -147,6 +150,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if let Some(c) = args.cap {
                 d.max_restoring_acceleration = c;
             }
+            if let Some(x) = args.exchanges {
+                d.exchanges_per_step = x;
+            }
             if let Some(c) = args.damping {
                 d.restoring_damping = c;
             }
@@ -184,9 +190,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if i % every == 0 || i == steps {
             let (lo, hi, mean) = spread(sim.environment.as_ref(), pose.center);
             let r = radii(sim.environment.as_ref(), pose.center, &mut buf);
+            let vbar = sim.environment.fluid().map_or(Vec2::ZERO, |f| {
+                f.velocities().iter().copied().sum::<Vec2>() / f.len().max(1) as f32
+            });
             println!(
-                "t {:5.2} s  centre ({:7.3}, {:7.3})  heading {:7.3}  n {:5}  box x [{:6.1}, {:6.1}] y [{:6.1}, {:6.1}]  mean offset ({:5.2}, {:5.2})  r50/90/99 {:.2} {:.2} {:.2}",
-                sim.time(), pose.center.x, pose.center.y, heading, sim.sample().particles,
+                "t {:5.2} s  water v ({:5.2}, {:5.2})  centre ({:7.3}, {:7.3})  heading {:7.3}  n {:5}  box x [{:6.1}, {:6.1}] y [{:6.1}, {:6.1}]  mean offset ({:5.2}, {:5.2})  r50/90/99 {:.2} {:.2} {:.2}",
+                sim.time(), vbar.x, vbar.y, pose.center.x, pose.center.y, heading, sim.sample().particles,
                 lo.x, hi.x, lo.y, hi.y, mean.x, mean.y, r[0], r[1], r[2]
             );
         }

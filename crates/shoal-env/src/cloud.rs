@@ -72,9 +72,9 @@ impl Default for ParticleCloudDef {
             reach_body_lengths: 1.5,
             creation_area_ratio: 2.0,
             groups: 2,
-            restoring_stiffness: 20.0,
-            max_restoring_acceleration: 20.0,
-            restoring_damping: 20.0,
+            restoring_stiffness: 1000.0,
+            max_restoring_acceleration: 5000.0,
+            restoring_damping: 50.0,
             exchanges_per_step: 1,
             injection_offset: 0.25,
             velocity_time_constant: 0.25,
@@ -139,14 +139,6 @@ impl ParticleCloudDef {
             self.max_restoring_acceleration,
         )?;
         non_negative("ParticleCloudDef.restoring_damping", self.restoring_damping)?;
-        if self.restoring_damping * 0.02 > 1.0 {
-            // Explicit damping overshoots when rate * dt > 1; 0.02 s is the largest step.
-            return Err(invalid(
-                "ParticleCloudDef.restoring_damping",
-                self.restoring_damping,
-                "must be <= 50 1/s (explicit damping is stable only for rate * dt <= 1)",
-            ));
-        }
         non_negative("ParticleCloudDef.injection_offset", self.injection_offset)?;
         positive(
             "ParticleCloudDef.velocity_time_constant",
@@ -280,6 +272,8 @@ impl ParticleCloud {
         let h = 0.5 * self.side;
         let stray = h + d.stray_margin;
         let live_before = self.fluid.live_count();
+        // Explicit damping would reverse the velocity for rate * dt > 1; cap it at removal.
+        let damp = (d.restoring_damping * dt).min(1.0);
         for slot in 0..self.fluid.len() {
             let u = self.fluid.positions()[slot] - self.center;
             if u.x.abs() > stray || u.y.abs() > stray {
@@ -301,8 +295,8 @@ impl ParticleCloud {
                     if excess.x * v.x > 0.0 { v.x } else { 0.0 },
                     if excess.y * v.y > 0.0 { v.y } else { 0.0 },
                 );
-                let a = spring - d.restoring_damping * outward;
-                self.fluid.add_velocity_at(slot, a * dt);
+                self.fluid
+                    .add_velocity_at(slot, spring * dt - damp * outward);
             }
         }
         let deleted = live_before - self.fluid.live_count();

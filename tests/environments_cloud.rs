@@ -1,0 +1,315 @@
+//! The environments that move their water with the swimmer: the particle cloud and the mobile
+//! tank. Short runs (about 2 simulated s, the paper's 0.7 s start included) of the paper's
+//! swimmers; speeds are measured in `examples/cloud_probe.rs`, not asserted here.
+
+use glam::Vec2;
+use shoal_env::{
+    EnvError, MobileTank, MobileTankDef, ParticleCloud, ParticleCloudDef, Simulation, StepSettings,
+    SwimmerSpec, TriangleControl,
+};
+use shoal_particles::{FluidBodies, ParticleGroupDef, ParticleSystem};
+use shoal_rigid::{BodyType, PolygonShape};
+use shoal_swimmers::triangle::TriangleSwimmerDef;
+use shoal_swimmers::{Chemotaxis, Pacemaker, SideDrive};
+
+/// The open-loop synchronous gait at the paper's 14.32 Hz and 0.5 m amplitude (`amplitude`
+/// 0 gives a swimmer that never strokes).
+fn triangle(amplitude: f32) -> SwimmerSpec {
+    SwimmerSpec::Triangle {
+        body: TriangleSwimmerDef::default(),
+        pacemaker: Pacemaker::default(),
+        control: TriangleControl::OpenLoop(SideDrive {
+            amplitude_left: amplitude,
+            amplitude_right: amplitude,
+            phase_left: 0.0,
+            phase_right: 0.0,
+        }),
+    }
+}
+
+fn sim(spec: &SwimmerSpec, env: Box<dyn shoal_env::Environment>) -> Simulation {
+    Simulation::new(
+        spec,
+        Vec2::ZERO,
+        0.0,
+        env,
+        Vec2::new(10.0, 4.0),
+        StepSettings::default(),
+    )
+    .unwrap()
+}
+
+fn centroid(fluid: &ParticleSystem) -> Vec2 {
+    fluid.positions().iter().copied().sum::<Vec2>() / fluid.len() as f32
+}
+
+/// Swimmer A swimming for 2 s: the exchange and the stray deletion keep the count near its
+/// start, and the water's centroid stays with the swimmer.
+#[test]
+fn cloud_count_stays_in_band_and_centroid_follows_swimmer_a() {
+    let cloud = ParticleCloud::new(ParticleCloudDef::default()).unwrap();
+    let mut s = sim(
+        &SwimmerSpec::chemotaxis(Chemotaxis::SwimmerA),
+        Box::new(cloud),
+    );
+    let start = s.sample().particles;
+    // The triangle is about 2.1 m across: 8.4 m side, created over 11.8 m, two groups of
+    // (11.8 / 0.1875)^2: about 7900 particles.
+    assert!((7000..9000).contains(&start), "start count {start}");
+    for step in 1..=2000 {
+        s.step().unwrap();
+        if step % 100 == 0 {
+            let n = s.sample().particles;
+            // Band: at most 5 % lost to strays at any time (measured: none at the defaults;
+            // with a restoring force too weak to hold pressure, 20 % are lost in 0.3 s).
+            assert!(
+                n as f64 >= 0.95 * start as f64 && n <= start,
+                "step {step}: {n} of {start}"
+            );
+            let fluid = s.environment.fluid().unwrap();
+            let offset = centroid(fluid) - s.pose().center;
+            // 0.5 m is 6 % of the side; measured offsets stay under 0.1 m. A cloud left
+            // behind by the swimmer would fail it within a second at 0.5 m/s.
+            assert!(
+                offset.length() < 0.5,
+                "step {step}: centroid offset {offset}"
+            );
+        }
+    }
+    assert!(s.pose().center.is_finite());
+}
+
+/// The paper's 7 m two-group block (SPEC.md §1): free, it is tens of metres across after 200
+/// steps; as a cloud held by the restoring force (created over 7 m, confined to half that
+/// area) around a swimmer that never strokes, it stays together for 1.5 s.
+#[test]
+fn cloud_without_swimming_holds_together_unlike_the_free_block() {
+    let def = ParticleCloudDef {
+        side: Some(7.0 / 2f32.sqrt()),
+        ..ParticleCloudDef::default()
+    };
+    let mut free = ParticleSystem::new(def.water.clone()).unwrap();
+    let block = PolygonShape::new_box(3.5, 3.5).unwrap();
+    for _ in 0..2 {
+        free.create_group(&ParticleGroupDef::new(block, Vec2::ZERO))
+            .unwrap();
+    }
+    let mut bodies = FluidBodies::new();
+    for _ in 0..200 {
+        free.step(1e-3, &mut bodies).unwrap();
+    }
+    let width = |f: &ParticleSystem| {
+        let (lo, hi) = f.positions().iter().fold(
+            (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        (hi - lo).max_element()
+    };
+    // SPEC.md measured 45 x 54 m in liquidfun; 20 m leaves room for ordering differences and
+    // is still three times the block.
+    let free_width = width(&free);
+    assert!(free_width > 20.0, "free block only {free_width} m wide");
+
+    let side = def.side.unwrap();
+    let mut s = sim(&triangle(0.0), Box::new(ParticleCloud::new(def).unwrap()));
+    let start = s.sample().particles;
+    s.run(1500).unwrap();
+    let fluid = s.environment.fluid().unwrap();
+    let held = width(fluid);
+    // The stray margin (3 m beyond each edge) bounds the box by construction: 4.95 + 6 m. The
+    // test is that it is not needed: nearly every particle is still there, and 90 % lie
+    // within 2 m of the boundary (measured: the halo of a pressurised cloud reaches 2.6 m
+    // beyond the edge at the default stiffness, the bulk much less).
+    assert!(held < side + 6.5, "held cloud {held} m wide");
+    let n = s.sample().particles;
+    assert!(n as f64 >= 0.98 * start as f64, "{n} of {start} left");
+    let c = s.pose().center;
+    let near = fluid
+        .positions()
+        .iter()
+        .filter(|&&p| (p - c).abs().max_element() < 0.5 * side + 2.0)
+        .count();
+    assert!(
+        near as f64 >= 0.9 * fluid.len() as f64,
+        "{near} of {} within 2 m of the boundary",
+        fluid.len()
+    );
+}
+
+/// The synchronous gait moves the triangle forward (along its heading, +x) in the cloud.
+#[test]
+fn triangle_travels_forward_in_the_cloud() {
+    let cloud = ParticleCloud::new(ParticleCloudDef::default()).unwrap();
+    let mut s = sim(&triangle(0.5), Box::new(cloud));
+    s.run(700).unwrap();
+    let start = s.pose().center;
+    s.run(1500).unwrap();
+    let d = s.pose().center - start;
+    // Measured 0.55 m in these 1.5 s (the swimmer speeds up as it goes); 0.2 m is well clear
+    // of the stroke's wobble (centre excursions of a few cm) and of the idle drift (< 0.05 m).
+    assert!(d.x > 0.2, "forward displacement {d}");
+    assert!(d.y.abs() < 0.5 * d.x, "sideways {d}");
+}
+
+/// The synchronous gait moves the triangle forward in the mobile tank; the walls follow it and
+/// the particle count holds.
+#[test]
+fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
+    let tank = MobileTank::new(MobileTankDef::default()).unwrap();
+    let mut s = sim(&triangle(0.5), Box::new(tank));
+    let walls = s
+        .world
+        .bodies()
+        .find(|&b| s.world.body(b).body_type() == BodyType::Static)
+        .unwrap();
+    let wall_start = s.world.body(walls).position();
+    let start_count = s.sample().particles;
+    s.run(700).unwrap();
+    let start = s.pose().center;
+    s.run(1500).unwrap();
+    let d = s.pose().center - start;
+    // Measured 0.19 m in these 1.5 s; half of it is clear of the stroke's wobble.
+    assert!(d.x > 0.09, "forward displacement {d}");
+    let wall_now = s.world.body(walls).position();
+    // The walls lag the swimmer by about speed x follow time constant (0.13 m/s x 0.25 s);
+    // 0.15 m allows twice that plus the wobble; and they have moved most of the way.
+    let lag = (s.pose().center - wall_now).length();
+    assert!(
+        lag < 0.15,
+        "walls {wall_now} vs swimmer {}",
+        s.pose().center
+    );
+    assert!(
+        (wall_now - wall_start).x > 0.5 * (s.pose().center.x - wall_start.x),
+        "walls moved {} m",
+        (wall_now - wall_start).x
+    );
+    let n = s.sample().particles;
+    // Recycling moves particles, never adds or drops them; only strays through the walls
+    // are deleted (measured: none). 1 % allows a few.
+    assert!(
+        n <= start_count && n as f64 >= 0.99 * start_count as f64,
+        "{n} of {start_count}"
+    );
+    let t = s.world.body(walls).transform();
+    assert!(t.p.is_finite());
+}
+
+fn field_of(e: EnvError) -> &'static str {
+    match e {
+        EnvError::InvalidParameter { field, .. } => field,
+        other => panic!("expected an invalid parameter, got {other}"),
+    }
+}
+
+#[test]
+fn invalid_definitions_name_the_field() {
+    let cloud = |d: ParticleCloudDef| field_of(ParticleCloud::new(d).err().unwrap());
+    let base = ParticleCloudDef::default;
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            side: Some(-1.0),
+            ..base()
+        }),
+        "ParticleCloudDef.side"
+    );
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            creation_area_ratio: 0.5,
+            ..base()
+        }),
+        "ParticleCloudDef.creation_area_ratio"
+    );
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            restoring_stiffness: f32::NAN,
+            ..base()
+        }),
+        "ParticleCloudDef.restoring_stiffness"
+    );
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            restoring_damping: -1.0,
+            ..base()
+        }),
+        "ParticleCloudDef.restoring_damping"
+    );
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            stray_margin: 0.1,
+            ..base()
+        }),
+        "ParticleCloudDef.stray_margin"
+    );
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            band_injections: 0,
+            ..base()
+        }),
+        "ParticleCloudDef.band_injections"
+    );
+    assert_eq!(
+        cloud(ParticleCloudDef {
+            groups: 0,
+            ..base()
+        }),
+        "ParticleCloudDef.groups"
+    );
+    let tank = |d: MobileTankDef| field_of(MobileTank::new(d).err().unwrap());
+    let base = MobileTankDef::default;
+    assert_eq!(
+        tank(MobileTankDef {
+            side: Some(0.0),
+            ..base()
+        }),
+        "MobileTankDef.side"
+    );
+    assert_eq!(
+        tank(MobileTankDef {
+            follow_time_constant: 0.0,
+            ..base()
+        }),
+        "MobileTankDef.follow_time_constant"
+    );
+    assert_eq!(
+        tank(MobileTankDef {
+            max_step_displacement: 2.0,
+            ..base()
+        }),
+        "MobileTankDef.max_step_displacement"
+    );
+    assert_eq!(
+        tank(MobileTankDef {
+            wall_thickness: f32::INFINITY,
+            ..base()
+        }),
+        "MobileTankDef.wall_thickness"
+    );
+}
+
+/// Same seed, same run, to the bit; another seed changes which particles are exchanged.
+#[test]
+fn cloud_is_deterministic_for_a_seed() {
+    let run = |seed: u64| {
+        let def = ParticleCloudDef {
+            seed,
+            // A small cloud keeps the three runs short; the exchange logic is the same.
+            side: Some(5.0),
+            ..ParticleCloudDef::default()
+        };
+        let mut s = sim(&triangle(0.5), Box::new(ParticleCloud::new(def).unwrap()));
+        s.run(300).unwrap();
+        let fluid = s.environment.fluid().unwrap();
+        (
+            s.pose(),
+            fluid.positions().to_vec(),
+            fluid.colors().to_vec(),
+        )
+    };
+    let a = run(7);
+    let b = run(7);
+    assert_eq!(a.0, b.0);
+    assert_eq!(a.1, b.1);
+    let c = run(8);
+    assert_ne!(a.1, c.1, "the seed has no effect");
+}
