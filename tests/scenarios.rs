@@ -46,8 +46,8 @@ fn every_shipped_scenario_validates_and_round_trips() {
             count += 1;
         }
     }
-    // The paper's runs the current environments can hold (see docs/cli.md).
-    assert!(count >= 22, "only {count} scenario files");
+    // The paper's runs the current environments can hold (listed in docs/cli.md).
+    assert!(count >= 32, "only {count} scenario files");
 }
 
 #[test]

@@ -16,7 +16,7 @@ use shoal_rigid::{PolygonShape, Shape, World};
 
 /// The particle cloud's parameters; defaults are the paper's behaviour.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ParticleCloudDef {
     /// Side of the confining square, m. `None` sizes it from the swimmer: its length plus
     /// `reach_body_lengths` body lengths on each side (8 m for the 2 m triangle).

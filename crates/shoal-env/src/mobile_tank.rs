@@ -32,7 +32,7 @@ use shoal_rigid::{BodyHandle, PolygonShape, Shape, World};
 
 /// The mobile tank's parameters; defaults follow the paper's tank.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct MobileTankDef {
     /// Interior side, m. `None` sizes it from the swimmer: its length plus
     /// `reach_body_lengths` body lengths on each side (8 m for the triangle, 12 m for the jet).

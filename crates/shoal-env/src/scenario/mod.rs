@@ -12,9 +12,11 @@ mod starts;
 pub use error::{ScenarioError, ScenarioResult};
 pub use starts::{Start, Starts};
 
+use crate::cloud::{ParticleCloud, ParticleCloudDef};
 use crate::drag::{DragDef, DragEnvironment};
 use crate::environment::Environment;
 use crate::error::EnvError;
+use crate::mobile_tank::{MobileTank, MobileTankDef};
 use crate::no_fluid::NoFluid;
 use crate::simulation::{Simulation, StepSettings};
 use crate::swimmer::{Swimmer, SwimmerSpec, TriangleControl};
@@ -33,6 +35,10 @@ use std::path::Path;
 pub enum EnvironmentDef {
     /// The walled particle tank.
     Tank(TankDef),
+    /// Water only around the swimmer, moving with it, held by a weak restoring force.
+    Cloud(ParticleCloudDef),
+    /// A small walled tank that follows the swimmer.
+    MobileTank(MobileTankDef),
     /// Quadratic drag, no particles.
     Drag(DragDef),
     /// Bodies only.
@@ -44,6 +50,8 @@ impl EnvironmentDef {
     pub fn build(&self) -> Result<Box<dyn Environment>, EnvError> {
         Ok(match self {
             EnvironmentDef::Tank(def) => Box::new(Tank::new(def.clone())?),
+            EnvironmentDef::Cloud(def) => Box::new(ParticleCloud::new(def.clone())?),
+            EnvironmentDef::MobileTank(def) => Box::new(MobileTank::new(def.clone())?),
             EnvironmentDef::Drag(def) => Box::new(DragEnvironment::new(*def)),
             EnvironmentDef::NoFluid => Box::new(NoFluid),
         })
@@ -53,6 +61,8 @@ impl EnvironmentDef {
     pub fn name(&self) -> &'static str {
         match self {
             EnvironmentDef::Tank(_) => "tank",
+            EnvironmentDef::Cloud(_) => "cloud",
+            EnvironmentDef::MobileTank(_) => "mobile_tank",
             EnvironmentDef::Drag(_) => "drag",
             EnvironmentDef::NoFluid => "no_fluid",
         }
@@ -186,6 +196,14 @@ impl Scenario {
         match &self.environment {
             EnvironmentDef::Tank(def) => def.validate().map_err(|e| {
                 let e = relocate(e, "TankDef", "environment");
+                relocate_invalid(e, "ParticleSystemDef", "environment.water")
+            })?,
+            EnvironmentDef::Cloud(def) => def.validate().map_err(|e| {
+                let e = relocate(e, "ParticleCloudDef", "environment");
+                relocate_invalid(e, "ParticleSystemDef", "environment.water")
+            })?,
+            EnvironmentDef::MobileTank(def) => def.validate().map_err(|e| {
+                let e = relocate(e, "MobileTankDef", "environment");
                 relocate_invalid(e, "ParticleSystemDef", "environment.water")
             })?,
             EnvironmentDef::Drag(def) => {
