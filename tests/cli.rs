@@ -154,3 +154,35 @@ fn validate_reports_position_and_field() {
     // `duration` is on line 6, column 5 of the file.
     assert!(log.contains("bad.ron:6:5: field `duration`"), "{log}");
 }
+
+#[test]
+fn refuses_a_folder_of_unknown_results() {
+    let dir = scratch("cli_unknown");
+    let scenario = dir.join("tiny.ron");
+    std::fs::write(&scenario, TINY).unwrap();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("run_000.json"), "{}").unwrap();
+    let (ok, log) = shoal(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(!ok);
+    assert!(log.contains("without a scenario.ron"), "{log}");
+    // A bad scenario file stops `run` before anything is written.
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, TINY.replace("seed: 7", "seed: -7")).unwrap();
+    let fresh = dir.join("fresh");
+    let (ok, log) = shoal(&[
+        "run",
+        bad.to_str().unwrap(),
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(log.contains("bad.ron:8:11: field `seed`"), "{log}");
+    assert!(!fresh.exists());
+}
