@@ -30,7 +30,13 @@ pub struct ParticleCloudDef {
     /// Identical overlapping water groups created (2, as in the tank).
     pub groups: u32,
     /// Inward acceleration per metre a particle is beyond the boundary, 1/s² (applied per
-    /// axis). Weak by design: it must hold the block together without stirring the water.
+    /// axis, only outside). "Weak" is relative to liquidfun's pressure, whose acceleration is
+    /// about `pressure_strength · d / dt²` ≈ 12 500 m/s² per unit of excess weight at the
+    /// paper's settings: 1000 1/s² cannot compress the water (the cloud settles with a halo
+    /// reaching 2.6 m beyond the edge, its bulk at about the size it was created), but holds
+    /// it: measured with a swimmer that does not stroke, 300 1/s² loses 4 % of the particles
+    /// past the stray margin in 1.5 s and 20 1/s² loses 22 %, and in neither does the
+    /// synchronous gait travel (0.01 m/s: the water is too thin to push on).
     pub restoring_stiffness: f32,
     /// Largest inward restoring acceleration of the spring part, m/s² (bounds the push on far
     /// strays).
@@ -39,7 +45,12 @@ pub struct ParticleCloudDef {
     /// motion is left alone, so injected particles drift in freely). Without it the spray of
     /// the two groups' violent start (SPEC.md §1: kicks near 50 m/s) outruns any weak spring.
     pub restoring_damping: f32,
-    /// Particles deleted at random and re-created in front each step (1 in the paper).
+    /// Particles deleted at random and re-created in front each step (1 in the paper). The
+    /// injection shifts the cloud's centroid forward without moving water, which cancels the
+    /// positive feedback of the moving boundary dragging the water along with the swimmer; at
+    /// the paper's 1 a step it cancels only part of it here (measured with the synchronous
+    /// gait: mean water velocity 1.1 m/s after 3 s, the swimmer still accelerating), at 2 a
+    /// step the mean water velocity stays near 0 and the swimmer travels at 0.44 m/s (mean over the first 3 s of the gait).
     pub exchanges_per_step: u32,
     /// How far outside the boundary new particles are created, m.
     pub injection_offset: f32,
@@ -203,6 +214,25 @@ impl VelocityAverage {
 }
 
 /// The particle cloud environment.
+///
+/// ```
+/// use glam::Vec2;
+/// use shoal_env::{ParticleCloud, ParticleCloudDef, Simulation, StepSettings, SwimmerSpec};
+/// use shoal_swimmers::Chemotaxis;
+///
+/// let cloud = ParticleCloud::new(ParticleCloudDef { seed: 3, ..Default::default() }).unwrap();
+/// let sim = Simulation::new(
+///     &SwimmerSpec::chemotaxis(Chemotaxis::SwimmerA),
+///     Vec2::ZERO,
+///     0.0,
+///     Box::new(cloud),
+///     Vec2::new(10.0, 0.0),
+///     StepSettings::default(),
+/// )
+/// .unwrap();
+/// // Sized from the 2 m triangle: an 8.4 m square, water created over twice its area.
+/// assert!(sim.sample().particles > 7000);
+/// ```
 pub struct ParticleCloud {
     /// Its definition.
     pub def: ParticleCloudDef,

@@ -16,9 +16,10 @@
 //! still water beyond them. So we teleport, and make the teleport safe by recycling first:
 //! every particle the trailing wall's new position leaves outside the interior is moved by one
 //! tank side into the strip the leading wall has just vacated (a periodic wrap in the tank's
-//! frame, exact for any displacement below the wall thickness). Steps move the tank by well
-//! under liquidfun's 5 mm linear slop (0.3 m/s × 1 ms = 0.3 mm), so a particle resting on a
-//! wall face is never jumped over; the follower's time constant bounds the step further.
+//! frame, exact for any displacement below the wall thickness). Typical steps move the tank by
+//! well under liquidfun's 5 mm linear slop (1 m/s × 1 ms = 1 mm), so particles resting on the
+//! trailing face stay inside it and are pushed by pressure and body contacts, as at a static
+//! wall; those a longer move overruns are wrapped, never jumped.
 
 use crate::cloud::swimmer_length;
 use crate::environment::Environment;
@@ -47,8 +48,10 @@ pub struct MobileTankDef {
     /// Time constant of the tank centre's first-order follow of the swimmer's centre, s.
     /// Several stroke periods, so the walls follow travel, not the stroke's wobble.
     pub follow_time_constant: f32,
-    /// Largest distance the tank moves in one step, m (below liquidfun's 5 mm linear slop, so
-    /// a teleport never jumps a wall over a particle resting on it).
+    /// Largest distance the tank moves in one step, m (50 mm: 50 m/s, far above any swimmer's
+    /// speed). The wrap is exact for any move shorter than the wall thickness: particles the
+    /// trailing wall's new place leaves outside the interior are wrapped before the step, so
+    /// even a move beyond liquidfun's 5 mm slop jumps no wall over a particle.
     pub max_step_displacement: f32,
     /// Particles farther than this outside the interior, m (that is, deep in or beyond a
     /// wall), are deleted as strays.
@@ -65,7 +68,7 @@ impl Default for MobileTankDef {
             wall_thickness: 1.0,
             groups: 2,
             follow_time_constant: 0.25,
-            max_step_displacement: 0.004,
+            max_step_displacement: 0.05,
             stray_margin: 0.5,
             water: paper_water(),
         }
