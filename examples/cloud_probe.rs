@@ -16,6 +16,31 @@ use shoal::env::{
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{Pacemaker, SideDrive};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Counts heap allocations so the run can report those of steady-state steps.
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum Env {
@@ -57,10 +82,13 @@ struct Args {
     /// Cloud restoring damping, 1/s (default: the def's).
     #[arg(long)]
     damping: Option<f32>,
+    /// Mobile tank follow time constant, s (default: the def's).
+    #[arg(long)]
+    follow: Option<f32>,
     /// Cloud exchanges per step (default: the def's).
     #[arg(long)]
     exchanges: Option<u32>,
-    /// Cloud / mobile tank side, m (default: sized from the swimmer).
+    /// Cloud / mobile tank side, m (default: sized from the swimmer); tank side (default 20).
     #[arg(long)]
     side: Option<f32>,
     /// Seed of the cloud's RNG.
@@ -137,7 +165,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
     };
     let env: Box<dyn Environment> = match args.env {
-        Env::Tank => Box::new(Tank::new(TankDef::default())?),
+        Env::Tank => Box::new(Tank::new(TankDef {
+            side: args.side.unwrap_or(20.0),
+            ..TankDef::default()
+        })?),
         Env::Cloud => {
             let mut d = ParticleCloudDef {
                 side: args.side,
@@ -160,6 +191,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         Env::Mobile => Box::new(MobileTank::new(MobileTankDef {
             side: args.side,
+            follow_time_constant: args
+                .follow
+                .unwrap_or(MobileTankDef::default().follow_time_constant),
             ..MobileTankDef::default()
         })?),
         Env::None => Box::new(NoFluid),
@@ -176,8 +210,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let clock = std::time::Instant::now();
     let mut clock_start = clock;
     println!("particles at start: {}", sim.sample().particles);
+    let (mut allocs, mut counted) = (0usize, 0u64);
     for i in 1..=steps {
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
         sim.step()?;
+        if i > steps / 2 {
+            allocs += ALLOCATIONS.load(Ordering::Relaxed) - before;
+            counted += 1;
+        }
         let pose = sim.pose();
         heading += wrap_angle(pose.heading - last);
         last = pose.heading;
@@ -200,6 +240,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
+    println!("allocations in the last {counted} steps: {allocs}");
     let active = (steps.saturating_sub(start_step)) as f64 * settings.dt as f64;
     let pose = sim.pose();
     let d = pose.center - p0;

@@ -46,7 +46,11 @@ pub struct MobileTankDef {
     /// Identical overlapping water groups filling the interior (2, as in the tank).
     pub groups: u32,
     /// Time constant of the tank centre's first-order follow of the swimmer's centre, s.
-    /// Several stroke periods, so the walls follow travel, not the stroke's wobble.
+    /// Several stroke periods, so the walls follow travel, not the stroke's wobble. Measured
+    /// in an 8.4 m tank, the synchronous gait's mean speed over 3 s: 0.13 m/s at 0.25 s,
+    /// 0.22 m/s at 2 s, 0.89 m/s at 1000 s (walls nearly still; a static tank gives 0.80):
+    /// much of what the swimmer gains in a closed tank comes from the flow it builds up
+    /// against the fixed walls, which the moving tank does not keep.
     pub follow_time_constant: f32,
     /// Largest distance the tank moves in one step, m (50 mm: 50 m/s, far above any swimmer's
     /// speed). The wrap is exact for any move shorter than the wall thickness: particles the
@@ -196,9 +200,12 @@ impl MobileTank {
             if shift != Vec2::ZERO {
                 // A zombie's handle is stale: skip it rather than resurrect it.
                 if self.fluid.destroy_particle(handle).is_ok() {
-                    let v = self.fluid.velocities()[slot];
+                    // It enters as the still water beyond the leading wall stands for.
+                    // Carrying its velocity over would carry the swimmer's wake, and the
+                    // wall-clamped velocity liquidfun stores in particles pressed on the
+                    // trailing wall, to the front as a head current.
                     let color = self.fluid.colors()[slot];
-                    self.fluid.create_particle(p + shift, v, color)?;
+                    self.fluid.create_particle(p + shift, Vec2::ZERO, color)?;
                     self.recycled += 1;
                 }
             } else if (u.x.abs() > stray || u.y.abs() > stray)
