@@ -287,7 +287,8 @@ fn invalid_definitions_name_the_field() {
     );
 }
 
-/// Same seed, same run, to the bit; another seed changes which particles are exchanged.
+/// Same seed, same run, to the bit; another seed changes which particles are exchanged; the
+/// injected particles' colour tags alternate in bands.
 #[test]
 fn cloud_is_deterministic_for_a_seed() {
     let run = |seed: u64| {
@@ -307,6 +308,11 @@ fn cloud_is_deterministic_for_a_seed() {
         )
     };
     let a = run(7);
+    // 300 steps inject at least 300 particles in bands of 250: both band tags are present,
+    // next to the setup's water (tag 0).
+    for tag in [0, 1, 2] {
+        assert!(a.2.contains(&tag), "no particle tagged {tag}");
+    }
     let b = run(7);
     assert_eq!(a.0, b.0);
     assert_eq!(a.1, b.1);
