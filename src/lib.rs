@@ -1,5 +1,7 @@
 #![doc = include_str!("../README.md")]
 
+pub mod runner;
+
 pub use shoal_env as env;
 pub use shoal_particles as particles;
 pub use shoal_render as render;
