@@ -22,7 +22,10 @@ pub struct JetSwimmerDef {
     pub base_width: f32,
     /// Mass of each triangle, kg.
     pub triangle_mass: f32,
-    /// Rest angular spacing between adjacent triangle axes, rad (`alpha_r`, pi/12).
+    /// Rest angular spacing between adjacent triangles, rad (`alpha_r`, pi/12): the angle of
+    /// the chamber between the facing long sides. (Read as the spacing of the triangle axes it
+    /// would let a chamber closing to `0.1 alpha_r` push two triangles 4 degrees into each
+    /// other, crushing the water between them into both bodies.)
     pub rest_spacing: f32,
     /// Diameter of the vertex circles, m.
     pub vertex_diameter: f32,
@@ -114,6 +117,11 @@ impl JetSwimmerDef {
         Ok(())
     }
 
+    /// Angle at a triangle's apex, rad.
+    pub fn apex_angle(&self) -> f32 {
+        2.0 * (0.5 * self.base_width / self.axis_length()).atan()
+    }
+
     /// Length of a triangle's axis from apex to base midpoint, m.
     pub fn axis_length(&self) -> f32 {
         (self.long_side * self.long_side - 0.25 * self.base_width * self.base_width).sqrt()
@@ -145,12 +153,10 @@ impl JetSwimmerDef {
         let area = 0.5 * self.base_width * axis;
         let density = self.triangle_mass / area;
         // The left triangle's back axis is rotated towards the swimmer's left (+90 degrees from
-        // the heading), i.e. its body angle is heading - alpha_r; the right one mirrors it.
-        let angles = [
-            heading,
-            heading - self.rest_spacing,
-            heading + self.rest_spacing,
-        ];
+        // the heading), i.e. its body angle is heading - (alpha_r + apex angle); the right one
+        // mirrors it. Axes are a chamber plus a triangle's apex angle apart.
+        let axis_spacing = self.rest_spacing + self.apex_angle();
+        let angles = [heading, heading - axis_spacing, heading + axis_spacing];
         let mut triangles = [BodyHandle(0); 3];
         for (k, &angle) in angles.iter().enumerate() {
             let body = world.create_body(&BodyDef {
