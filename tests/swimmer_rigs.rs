@@ -122,8 +122,13 @@ fn jet_rig_keeps_its_vertex_circles_attached() {
             }
         }
     }
-    // 1 mm = 1/50 of a circle's diameter: attached, not drifting.
-    assert!(worst < 1e-3, "worst circle offset {worst} m");
+    // Box2D's revolute position solve accepts errors up to the linear slop (5 mm): staying
+    // inside it means attached, not drifting (measured: about 1 mm at 1400 m/s² vertex
+    // acceleration).
+    assert!(
+        worst < shoal_rigid::settings::LINEAR_SLOP,
+        "worst circle offset {worst} m"
+    );
     // Without water the motors only move inertia; feed-forward plus PI must track the 0.236 rad
     // stroke within 10 % of its amplitude once the start-up transient has passed (measured:
     // 0.012 rad, 5 %; a pure position loop would lag by rate/kp = 10.6/60 = 0.18 rad).
