@@ -311,8 +311,8 @@ fn box_braked_by_still_water_in_a_walled_tank() {
             eprintln!("Parallel: worst |vx - ref| {worst_vx:.3} m/s, final |x - ref| {dx:.3} m");
             // Strip-order damping changes which of the ~80 touching particles are damped first;
             // the braking is the same process (vx 2 -> ~0 over 300-400 steps) but the exchange
-            // with individual particles is chaotic. Measured: worst 0.24 m/s, final x off by
-            // 0.05 m. Bands: 15 % of the initial 2 m/s, and 30 % of the 0.36 m stopping distance.
+            // with individual particles is chaotic. Measured: worst 0.19 m/s, final x off by
+            // 0.01 m. Bands: 15 % of the initial 2 m/s, and 30 % of the 0.36 m stopping distance.
             assert!(worst_vx <= 0.3, "vx off by {worst_vx}");
             assert!(dx <= 0.11, "final x off by {dx}");
         }

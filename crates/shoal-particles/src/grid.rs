@@ -189,6 +189,46 @@ impl Grid {
         self.high_water = self.high_water.max(longest);
     }
 
+    /// [`Grid::find_contacts`] that also sums the contact weights into `weight` (zeroed first)
+    /// while each row's fresh list is still in cache. Rows are processed strip-parallel (even
+    /// strips, then odd strips, see `strips.rs`), so the contact lists are the same as
+    /// `find_contacts`'s and the weight sums are in a fixed order, whatever the thread count.
+    pub fn find_contacts_weighted(
+        &mut self,
+        pos: &[Vec2],
+        inv_d: f32,
+        sq_d: f32,
+        weight: &mut [f32],
+    ) {
+        weight.fill(0.0);
+        let strips = self.strip_count();
+        let keys = &self.keys;
+        let bounds = &self.strip_bounds;
+        let room = self.high_water + self.high_water / 4 + 64;
+        let job = |s: usize, off: usize, w: &mut [f32], lists: &mut [Vec<Contact>]| {
+            for j in (0..lists.len()).step_by(2) {
+                let out = &mut lists[j];
+                out.clear();
+                out.reserve(room);
+                let (start, end) = (bounds[s + j] as usize, bounds[s + j + 1] as usize);
+                find_range(keys, pos, start, end, inv_d, sq_d, out);
+                for c in out.iter() {
+                    w[c.a as usize - off] += c.weight;
+                    w[c.b as usize - off] += c.weight;
+                }
+            }
+        };
+        for parity in 0..2 {
+            crate::strips::for_parity_with(weight, &mut self.strip_contacts, bounds, parity, &job);
+        }
+        let longest = self.strip_contacts[..strips]
+            .iter()
+            .map(Vec::len)
+            .max()
+            .unwrap_or(0);
+        self.high_water = self.high_water.max(longest);
+    }
+
     /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
     /// window of the box `[lower, upper]` (grown by one diameter), in key order. Each row is
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).

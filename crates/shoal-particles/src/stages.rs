@@ -148,6 +148,13 @@ pub(crate) fn compute_weight(
     });
 }
 
+/// Adds body-contact weights to weights already holding the particle-contact sums.
+pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact]) {
+    for bc in bcs {
+        parts.weight[bc.particle as usize] += bc.weight;
+    }
+}
+
 /// `SolveForce`: the pending force (user forces and `SolveCollision`'s parked velocity).
 pub(crate) fn solve_force(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
     if !parts.has_force {

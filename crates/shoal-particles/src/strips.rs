@@ -56,6 +56,74 @@ fn run<T, F>(
     );
 }
 
+/// [`for_parity`] that also hands each job its strips' entries `lists[s .. s + SPAN]`
+/// (clamped), split alongside `data`.
+pub(crate) fn for_parity_with<T, L, F>(
+    data: &mut [T],
+    lists: &mut [L],
+    bounds: &[u32],
+    parity: usize,
+    f: &F,
+) where
+    T: Send,
+    L: Send,
+    F: Fn(usize, usize, &mut [T], &mut [L]) + Sync,
+{
+    let strips = bounds.len() - 1;
+    if parity >= strips {
+        return;
+    }
+    let jobs = (strips - parity).div_ceil(SPAN);
+    let lists = &mut lists[..strips];
+    run_with(data, 0, lists, 0, bounds, parity, (0, jobs), f);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_with<T, L, F>(
+    data: &mut [T],
+    offset: usize,
+    lists: &mut [L],
+    list_offset: usize,
+    bounds: &[u32],
+    parity: usize,
+    (k0, k1): (usize, usize),
+    f: &F,
+) where
+    T: Send,
+    L: Send,
+    F: Fn(usize, usize, &mut [T], &mut [L]) + Sync,
+{
+    let strips = bounds.len() - 1;
+    if k1 - k0 == 1 {
+        let s = parity + SPAN * k0;
+        let e = (s + SPAN).min(strips);
+        let (lo, hi) = (bounds[s] as usize, bounds[e] as usize);
+        let piece = &mut data[lo - offset..hi - offset];
+        f(s, lo, piece, &mut lists[s - list_offset..e - list_offset]);
+        return;
+    }
+    let km = (k0 + k1) / 2;
+    let cut_strip = parity + SPAN * km;
+    let cut = bounds[cut_strip] as usize;
+    let (left, right) = data.split_at_mut(cut - offset);
+    let (lleft, lright) = lists.split_at_mut(cut_strip - list_offset);
+    rayon::join(
+        || {
+            run_with(
+                left,
+                offset,
+                lleft,
+                list_offset,
+                bounds,
+                parity,
+                (k0, km),
+                f,
+            )
+        },
+        || run_with(right, cut, lright, cut_strip, bounds, parity, (km, k1), f),
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -365,16 +365,24 @@ impl ParticleSystem {
             }
             let t_sort = clock.lap();
             self.grid.build_strips();
-            self.grid.find_contacts(
-                &self.parts.pos,
-                k.inv_diameter,
-                k.squared_diameter,
-                parallel,
-            );
+            if parallel {
+                // Weights are summed as each row's contacts are found; body weights come after.
+                let (pos, w) = (&self.parts.pos, &mut self.parts.weight);
+                let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
+                self.grid.find_contacts_weighted(pos, inv_d, sq_d, w);
+            } else {
+                let pos = &self.parts.pos;
+                let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
+                self.grid.find_contacts(pos, inv_d, sq_d, false);
+            }
             let t_contacts = clock.lap();
             update_body_contacts(&self.parts, &self.grid, bodies, &k, &mut self.body_contacts);
             let t_body = clock.lap();
-            stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+            if parallel {
+                stages::add_body_weights(&mut self.parts, &self.body_contacts);
+            } else {
+                stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+            }
             let t_weight = clock.lap();
             stages::solve_force(&mut self.parts, &k, mode);
             stages::solve_gravity(&mut self.parts, &k, mode);
