@@ -111,7 +111,11 @@ impl Grid {
         }
         if liquidfun_ties {
             crate::introsort::std_sort(&mut self.order);
-        } else if !nearly_sorted_insertion(&mut self.order) {
+        } else if !(if parallel {
+            par_nearly_sorted(&mut self.order)
+        } else {
+            nearly_sorted_insertion(&mut self.order)
+        }) {
             // (key, old slot) pairs are unique, so every sort gives the same order.
             if parallel {
                 self.order.par_sort_unstable();
@@ -256,6 +260,20 @@ impl Grid {
             start = i;
         }
     }
+}
+
+/// [`nearly_sorted_insertion`] on fixed-size chunks in parallel, then once over the whole
+/// (which only has to move the few pairs that straddle chunk boundaries).
+fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
+    const CHUNK: usize = 4096;
+    if v.len() <= 2 * CHUNK {
+        return nearly_sorted_insertion(v);
+    }
+    let chunks_ok = v
+        .par_chunks_mut(CHUNK)
+        .map(nearly_sorted_insertion)
+        .reduce(|| true, |a, b| a && b);
+    chunks_ok && nearly_sorted_insertion(v)
 }
 
 /// Insertion sort for input that is already almost in order (the previous step's order, with
