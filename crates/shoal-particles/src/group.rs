@@ -98,3 +98,65 @@ impl ParticleGroupDef {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use shoal_rigid::{CircleShape, PolygonShape};
+
+    fn points(def: &ParticleGroupDef) -> Vec<Vec2> {
+        let mut out = Vec::new();
+        def.for_each_point(0.25, |p, _| out.push(p));
+        out
+    }
+
+    #[test]
+    fn box_lattice_is_aligned_to_the_stride_in_the_local_frame() {
+        // ALGORITHM.md §8: SetAsBox(10, 10) gives 107 x 107 points at ±9.9375 (0.0625 m in
+        // from the faces); SetAsBox(3, 3) gives 33 x 33 with points on the faces.
+        let big = points(&ParticleGroupDef::new(
+            PolygonShape::new_box(10.0, 10.0).unwrap(),
+            Vec2::ZERO,
+        ));
+        assert_eq!(big.len(), 107 * 107);
+        assert_eq!(big[0], Vec2::new(-9.9375, -9.9375));
+        assert_eq!(*big.last().unwrap(), Vec2::new(9.9375, 9.9375));
+        let small = points(&ParticleGroupDef::new(
+            PolygonShape::new_box(3.0, 3.0).unwrap(),
+            Vec2::ZERO,
+        ));
+        assert_eq!(small.len(), 33 * 33);
+        assert_eq!(small[0], Vec2::new(-3.0, -3.0));
+        // Rows from the bottom, left to right.
+        assert_eq!(small[1], Vec2::new(-3.0 + 0.1875, -3.0));
+    }
+
+    #[test]
+    fn group_transform_and_velocity() {
+        let mut def = ParticleGroupDef::new(
+            CircleShape::new(Vec2::ZERO, 0.5).unwrap(),
+            Vec2::new(2.0, 1.0),
+        );
+        def.angular_velocity = 2.0;
+        def.linear_velocity = Vec2::new(1.0, 0.0);
+        let mut n = 0;
+        def.for_each_point(0.25, |p, v| {
+            n += 1;
+            assert!((p - def.position).length() <= 0.5 + 1e-6);
+            let r = p - def.position;
+            let expect = Vec2::new(1.0 - 2.0 * r.y, 2.0 * r.x);
+            assert!((v - expect).length() < 1e-6);
+        });
+        // Lattice points of stride 0.1875 inside a 0.5 m circle (boundary inclusive): 21.
+        assert_eq!(n, 21);
+    }
+
+    #[test]
+    fn edges_are_rejected() {
+        let edge = shoal_rigid::EdgeShape::new(Vec2::ZERO, Vec2::X).unwrap();
+        let err = ParticleGroupDef::new(edge, Vec2::ZERO)
+            .validate()
+            .unwrap_err();
+        assert!(err.to_string().contains("ParticleGroupDef.shape"));
+    }
+}

@@ -443,3 +443,57 @@ impl Clock {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(max_count: usize) -> ParticleSystem {
+        ParticleSystem::new(ParticleSystemDef {
+            radius: 0.125,
+            density: 0.005,
+            max_count,
+            ..Default::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn max_count_is_enforced_and_freed_by_destruction() {
+        let mut s = system(2);
+        let a = s.create_particle(Vec2::ZERO, Vec2::ZERO, 0).unwrap();
+        s.create_particle(Vec2::X, Vec2::ZERO, 0).unwrap();
+        assert_eq!(
+            s.create_particle(Vec2::Y, Vec2::ZERO, 0),
+            Err(ParticleError::Full { max_count: 2 })
+        );
+        s.destroy_particle(a).unwrap();
+        assert!(s.create_particle(Vec2::Y, Vec2::ZERO, 0).is_ok());
+    }
+
+    #[test]
+    fn destroyed_particles_leave_at_the_next_step_and_handles_survive() {
+        let mut s = system(0);
+        let hs: Vec<_> = (0..10)
+            .map(|i| {
+                s.create_particle(Vec2::new(i as f32, 0.0), Vec2::ZERO, i)
+                    .unwrap()
+            })
+            .collect();
+        s.destroy_particle(hs[3]).unwrap();
+        assert_eq!(s.len(), 10, "still readable until the step");
+        assert!(s.destroy_particle(hs[3]).is_err());
+        s.step(0.001, &mut FluidBodies::new()).unwrap();
+        assert_eq!(s.len(), 9);
+        for (i, &h) in hs.iter().enumerate().filter(|(i, _)| *i != 3) {
+            let slot = s.index_of(h).unwrap();
+            assert_eq!(s.positions()[slot], Vec2::new(i as f32, 0.0));
+            assert_eq!(s.colors()[slot], i as u32);
+        }
+        // The freed handle entry is reused with a new generation.
+        let fresh = s.create_particle(Vec2::ZERO, Vec2::ZERO, 0).unwrap();
+        assert_eq!(fresh.index, hs[3].index);
+        assert_ne!(fresh.generation, hs[3].generation);
+        assert!(s.position(hs[3]).is_err());
+    }
+}
