@@ -392,3 +392,46 @@ fn invalid_definitions_name_the_field() {
     let err = system.step(-1.0, &mut FluidBodies::new()).unwrap_err();
     assert!(err.to_string().contains("dt"), "{err}");
 }
+
+#[test]
+fn particle_body_exchange_conserves_momentum() {
+    // A dynamic 1 kg box (0.4 m square, rotated, off-centre in a block of still water):
+    // pressure and damping impulses go to the box as liquidfun's ApplyLinearImpulse, so the
+    // total momentum of particles + box stays put (the box starts still, the water too).
+    for mode in MODES {
+        let mut system = ParticleSystem::new(scenes::paper_def(Vec2::ZERO, mode)).unwrap();
+        let block = PolygonShape::new_box(1.5, 1.5).unwrap();
+        system
+            .create_group(&ParticleGroupDef::new(block, Vec2::ZERO))
+            .unwrap();
+        let shape: Shape = PolygonShape::new_box(0.2, 0.2).unwrap().into();
+        let xf = Transform::new(Vec2::new(0.3, -0.2), 0.4);
+        let md = shape.compute_mass(6.25);
+        let mut bodies = FluidBodies::new();
+        bodies.push_body(FluidBodyDesc {
+            key: 7,
+            transform: xf,
+            previous_transform: xf,
+            world_center: xf.p,
+            linear_velocity: Vec2::ZERO,
+            angular_velocity: 0.0,
+            inv_mass: 1.0 / md.mass,
+            inv_inertia: 1.0 / md.inertia,
+        });
+        bodies.push_fixture(0, shape);
+        system.step(DT, &mut bodies).unwrap();
+        let (p, scale) = momentum(&system);
+        let body = &bodies.bodies()[0];
+        assert!(
+            body.linear_velocity.length() > 1e-3,
+            "{mode:?}: the box must be pushed"
+        );
+        let total = p + (md.mass as f64) * body.linear_velocity.as_dvec2();
+        // liquidfun's particle mass times its separately computed inverse is 1.0000001, so the
+        // exchange conserves momentum to ~1e-7 of what is exchanged, plus float32 rounding.
+        assert!(
+            total.length() < 1e-5 * scale,
+            "{mode:?}: total momentum {total} vs exchanged {scale}"
+        );
+    }
+}
