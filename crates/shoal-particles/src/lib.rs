@@ -5,7 +5,21 @@
 //! gravity, pressure, damping, velocity limit, anti-tunnelling collision, integration
 //! (`reference/liquidfun/ALGORITHM.md` §2). Bodies are seen through a [`FluidBodies`] snapshot
 //! whose velocities the step updates as liquidfun's `ApplyLinearImpulse` would; the caller
-//! writes them back (particles never step bodies).
+//! writes them back (particles never step bodies). [`rigid_coupling`] does this for a
+//! `shoal_rigid::World`, inside its step where liquidfun runs the particles.
+//!
+//! Two orderings ([`SolverMode`]):
+//! * `LiquidfunOrder` reproduces liquidfun's float operations, contact order and even
+//!   libstdc++'s unstable-sort tie order, so the reference traces (dam break, twins boil,
+//!   box in water) are matched bit for bit;
+//! * `Parallel` (default) solves rows of the neighbour grid in two parity phases on rayon; it
+//!   is bit-identical for any thread count, and differs from liquidfun only in the
+//!   Gauss–Seidel order of damping and in float summation order.
+//!
+//! Layout: [`storage`] (structure-of-arrays particles, stable handles), [`grid`] (64-bit sorted
+//! cell keys, contact search), [`coupling`] (particle–body contacts and ray-cast clamping),
+//! `stages` (weights, pressure, damping, ...), `strips` (the parity-phase parallelism),
+//! [`group`] (lattice fill), [`scenes`] (the reference scenes), [`system`] (the step).
 //!
 //! Units are SI: metres, kilograms (densities per m², this is 2D), seconds.
 
