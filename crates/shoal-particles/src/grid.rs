@@ -5,19 +5,19 @@
 //! fields are computed with liquidfun's exact float expressions, so the sort order (hence the
 //! contact order the Gauss–Seidel stages depend on) is liquidfun's; outside it the same layout
 //! keeps working (10 km from the origin is 40,000 d), where liquidfun's 32-bit tags wrap.
+//! The contact search over the sorted keys is in `search.rs`.
 
-use crate::math::inv_sqrt;
 use glam::Vec2;
 use rayon::prelude::*;
 
 const X_SCALE: f32 = 256.0;
 const FIELD_BIAS: i64 = 1 << 31;
 /// Key offset of the neighbour one diameter to the right (liquidfun's `rightTag`).
-const RIGHT: u64 = 256;
+pub(crate) const RIGHT: u64 = 256;
 /// Key offset of the next row, one diameter to the left.
-const BOTTOM_LEFT: u64 = (1 << 32) - 256;
+pub(crate) const BOTTOM_LEFT: u64 = (1 << 32) - 256;
 /// Key offset of the next row, one diameter to the right.
-const BOTTOM_RIGHT: u64 = (1 << 32) + 256;
+pub(crate) const BOTTOM_RIGHT: u64 = (1 << 32) + 256;
 
 /// A particle–particle contact. `a` precedes `b` in key order; `normal` points from `a` to `b`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -81,7 +81,7 @@ pub(crate) struct Grid {
     pub strip_contacts: Vec<Vec<Contact>>,
     /// Longest strip list seen so far; every list is kept at least this long (plus a margin),
     /// so rows trading places between strips do not make lists grow in steady state.
-    high_water: usize,
+    pub(crate) high_water: usize,
 }
 
 impl Grid {
@@ -163,76 +163,6 @@ impl Grid {
             .sum()
     }
 
-    /// liquidfun's `FindContacts` over every strip (in parallel if asked: each strip writes
-    /// its own list, so the concatenated list is the same either way).
-    pub fn find_contacts(&mut self, pos: &[Vec2], inv_d: f32, sq_d: f32, parallel: bool) {
-        let strips = self.strip_count();
-        let keys = &self.keys;
-        let bounds = &self.strip_bounds;
-        let room = self.high_water + self.high_water / 4 + 64;
-        let work = |(s, out): (usize, &mut Vec<Contact>)| {
-            out.clear();
-            out.reserve(room);
-            find_range(
-                keys,
-                pos,
-                bounds[s] as usize,
-                bounds[s + 1] as usize,
-                inv_d,
-                sq_d,
-                out,
-            );
-        };
-        let lists = &mut self.strip_contacts[..strips];
-        if parallel {
-            lists.par_iter_mut().enumerate().for_each(work);
-        } else {
-            lists.iter_mut().enumerate().for_each(work);
-        }
-        let longest = lists.iter().map(Vec::len).max().unwrap_or(0);
-        self.high_water = self.high_water.max(longest);
-    }
-
-    /// [`Grid::find_contacts`] that also sums the contact weights into `weight` (zeroed first)
-    /// while each row's fresh list is still in cache. Rows are processed strip-parallel (even
-    /// strips, then odd strips, see `strips.rs`), so the contact lists are the same as
-    /// `find_contacts`'s and the weight sums are in a fixed order, whatever the thread count.
-    pub fn find_contacts_weighted(
-        &mut self,
-        pos: &[Vec2],
-        inv_d: f32,
-        sq_d: f32,
-        weight: &mut [f32],
-    ) {
-        weight.fill(0.0);
-        let strips = self.strip_count();
-        let keys = &self.keys;
-        let bounds = &self.strip_bounds;
-        let room = self.high_water + self.high_water / 4 + 64;
-        let job = |s: usize, off: usize, w: &mut [f32], lists: &mut [Vec<Contact>]| {
-            for j in (0..lists.len()).step_by(2) {
-                let out = &mut lists[j];
-                out.clear();
-                out.reserve(room);
-                let (start, end) = (bounds[s + j] as usize, bounds[s + j + 1] as usize);
-                find_range(keys, pos, start, end, inv_d, sq_d, out);
-                for c in out.iter() {
-                    w[c.a as usize - off] += c.weight;
-                    w[c.b as usize - off] += c.weight;
-                }
-            }
-        };
-        for parity in 0..2 {
-            crate::strips::for_parity_with(weight, &mut self.strip_contacts, bounds, parity, &job);
-        }
-        let longest = self.strip_contacts[..strips]
-            .iter()
-            .map(Vec::len)
-            .max()
-            .unwrap_or(0);
-        self.high_water = self.high_water.max(longest);
-    }
-
     /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
     /// window of the box `[lower, upper]` (grown by one diameter), in key order. Each row is
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
@@ -296,196 +226,6 @@ fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
         budget -= moved;
     }
     true
-}
-
-/// Appends liquidfun's `AddContact` for `a` against candidates `first..end` of `pos`, without
-/// a data-dependent branch: each candidate is written past the end of the list and kept only if
-/// it passed (`q < d²`), so the list equals liquidfun's exactly.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn add_contacts(
-    pa: Vec2,
-    a: usize,
-    pos: &[Vec2],
-    first: usize,
-    end: usize,
-    inv_d: f32,
-    sq_d: f32,
-    out: &mut Vec<Contact>,
-) {
-    if first >= end {
-        return;
-    }
-    let count = end - first;
-    // Room for whole groups of four (the SIMD path writes every lane, then keeps the hits).
-    out.reserve(count + 4);
-    let mut len = out.len();
-    let base = len;
-    let spare = out.spare_capacity_mut().as_mut_ptr();
-    let mut j = first;
-    #[cfg(target_arch = "x86_64")]
-    {
-        // SAFETY: SSE2 is part of the x86_64 baseline; loads stay inside `pos` (checked), and
-        // stores stay inside the reserved spare capacity: at most `j - first + 4 <= count + 4`.
-        unsafe {
-            while j + 4 <= pos.len() && j < end {
-                let lanes = (end - j).min(4);
-                let kept =
-                    simd4::contacts(pa, a, pos, j, lanes, inv_d, sq_d, spare.add(len - base));
-                len += kept;
-                j += lanes;
-            }
-        }
-    }
-    while j < end {
-        let pb = pos[j];
-        let d = pb - pa;
-        let q = d.x * d.x + d.y * d.y;
-        let inv = inv_sqrt(q);
-        let contact = Contact {
-            a: a as u32,
-            b: j as u32,
-            weight: 1.0 - q * inv * inv_d,
-            normal: inv * d,
-        };
-        // SAFETY: at most `j - first` contacts were kept so far, inside the reserved room.
-        unsafe {
-            spare
-                .add(len - base)
-                .write(std::mem::MaybeUninit::new(contact))
-        };
-        len += (q < sq_d) as usize;
-        j += 1;
-    }
-    // SAFETY: every contact below `len` was written above (or was already initialised).
-    unsafe { out.set_len(len) };
-}
-
-/// Four candidates at once with SSE2, operation for operation the scalar `AddContact` (same
-/// IEEE single-precision operations in the same order, no FMA), so results are bit-identical.
-#[cfg(target_arch = "x86_64")]
-mod simd4 {
-    use super::Contact;
-    use glam::Vec2;
-    use std::arch::x86_64::*;
-    use std::mem::MaybeUninit;
-
-    /// Tests candidates `j .. j + lanes` (`lanes <= 4`; `pos[j .. j + 4]` must exist) and
-    /// writes the kept ones, in order, from `dst`. Returns how many were kept.
-    ///
-    /// # Safety
-    /// `dst` must have room for 4 contacts.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) unsafe fn contacts(
-        pa: Vec2,
-        a: usize,
-        pos: &[Vec2],
-        j: usize,
-        lanes: usize,
-        inv_d: f32,
-        sq_d: f32,
-        dst: *mut MaybeUninit<Contact>,
-    ) -> usize {
-        debug_assert!(j + 4 <= pos.len() && lanes <= 4);
-        unsafe {
-            let p = pos.as_ptr().add(j) as *const f32;
-            let lo = _mm_loadu_ps(p);
-            let hi = _mm_loadu_ps(p.add(4));
-            let xs = _mm_shuffle_ps::<0b10_00_10_00>(lo, hi);
-            let ys = _mm_shuffle_ps::<0b11_01_11_01>(lo, hi);
-            let dx = _mm_sub_ps(xs, _mm_set1_ps(pa.x));
-            let dy = _mm_sub_ps(ys, _mm_set1_ps(pa.y));
-            let q = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
-            let hits = _mm_movemask_ps(_mm_cmplt_ps(q, _mm_set1_ps(sq_d))) & ((1 << lanes) - 1);
-            if hits == 0 {
-                return 0;
-            }
-            let xhalf = _mm_mul_ps(_mm_set1_ps(0.5), q);
-            let bits = _mm_sub_epi32(
-                _mm_set1_epi32(0x5f37_59df),
-                _mm_srai_epi32::<1>(_mm_castps_si128(q)),
-            );
-            let y = _mm_castsi128_ps(bits);
-            let y = _mm_mul_ps(
-                y,
-                _mm_sub_ps(_mm_set1_ps(1.5), _mm_mul_ps(_mm_mul_ps(xhalf, y), y)),
-            );
-            let w = _mm_sub_ps(
-                _mm_set1_ps(1.0),
-                _mm_mul_ps(_mm_mul_ps(q, y), _mm_set1_ps(inv_d)),
-            );
-            let nx = _mm_mul_ps(y, dx);
-            let ny = _mm_mul_ps(y, dy);
-            let (mut wv, mut xv, mut yv) = ([0f32; 4], [0f32; 4], [0f32; 4]);
-            _mm_storeu_ps(wv.as_mut_ptr(), w);
-            _mm_storeu_ps(xv.as_mut_ptr(), nx);
-            _mm_storeu_ps(yv.as_mut_ptr(), ny);
-            let mut kept = 0;
-            for lane in 0..4 {
-                let c = Contact {
-                    a: a as u32,
-                    b: (j + lane) as u32,
-                    weight: wv[lane],
-                    normal: Vec2::new(xv[lane], yv[lane]),
-                };
-                dst.add(kept).write(MaybeUninit::new(c));
-                kept += ((hits >> lane) & 1) as usize;
-            }
-            kept
-        }
-    }
-}
-
-/// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
-/// neighbours in the next row between one diameter left and right.
-fn find_range(
-    keys: &[u64],
-    pos: &[Vec2],
-    start: usize,
-    end: usize,
-    inv_d: f32,
-    sq_d: f32,
-    out: &mut Vec<Contact>,
-) {
-    let n = keys.len();
-    if start >= end {
-        return;
-    }
-    let mut c = keys.partition_point(|&k| k < keys[start] + BOTTOM_LEFT);
-    let mut right_end = start + 1;
-    let mut bottom_end = c;
-    for a in start..end {
-        let ka = keys[a];
-        let pa = pos[a];
-        let right = ka + RIGHT;
-        right_end = right_end.max(a + 1);
-        // The pointers advance about once per particle: two branch-free steps first, so the
-        // loop exit is rarely mispredicted.
-        for _ in 0..2 {
-            right_end += keys.get(right_end).is_some_and(|&k| k <= right) as usize;
-        }
-        while right_end < n && keys[right_end] <= right {
-            right_end += 1;
-        }
-        add_contacts(pa, a, pos, a + 1, right_end, inv_d, sq_d, out);
-        let bottom_left = ka + BOTTOM_LEFT;
-        for _ in 0..2 {
-            c += keys.get(c).is_some_and(|&k| k < bottom_left) as usize;
-        }
-        while c < n && keys[c] < bottom_left {
-            c += 1;
-        }
-        let bottom_right = ka + BOTTOM_RIGHT;
-        bottom_end = bottom_end.max(c);
-        for _ in 0..2 {
-            bottom_end += keys.get(bottom_end).is_some_and(|&k| k <= bottom_right) as usize;
-        }
-        while bottom_end < n && keys[bottom_end] <= bottom_right {
-            bottom_end += 1;
-        }
-        add_contacts(pa, a, pos, c, bottom_end, inv_d, sq_d, out);
-    }
 }
 
 /// Stand-alone neighbour search with sorted cell keys (for benchmarks and tools): every pair

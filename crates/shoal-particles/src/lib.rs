@@ -17,7 +17,7 @@
 //!   Gauss–Seidel order of damping and in float summation order.
 //!
 //! Layout: [`storage`] (structure-of-arrays particles, stable handles), [`grid`] (64-bit sorted
-//! cell keys, contact search), [`coupling`] (particle–body contacts and ray-cast clamping),
+//! cell keys; the contact search is in `search`), [`coupling`] (particle–body contacts and ray-cast clamping),
 //! `stages` (weights, pressure, damping, ...), `strips` (the parity-phase parallelism),
 //! [`group`] (lattice fill), [`scenes`] (the reference scenes), [`system`] (the step).
 //!
@@ -33,6 +33,7 @@ mod introsort;
 pub mod math;
 pub mod rigid_coupling;
 pub mod scenes;
+mod search;
 mod stages;
 pub mod storage;
 mod strips;
