@@ -30,3 +30,24 @@ mod tests {
         assert_eq!(1.0 - 0.0 * y * 4.0, 1.0);
     }
 }
+
+/// `b2Max(a, b)`: `a > b ? a : b` (one `maxss`; unlike `f32::max` it does not special-case NaN,
+/// which keeps the damping chain short and matches liquidfun even for NaN inputs).
+#[inline(always)]
+pub fn b2_max(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `b2Min(a, b)`: `a < b ? a : b`.
+#[inline(always)]
+pub fn b2_min(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}

@@ -5,6 +5,7 @@ use crate::bodies::FluidBody;
 use crate::config::{SolverMode, StepConsts, MIN_PARTICLE_WEIGHT};
 use crate::coupling::BodyContact;
 use crate::grid::{Contact, Grid};
+use crate::math::{b2_max, b2_min};
 use crate::storage::Particles;
 use crate::strips::for_parity;
 use glam::Vec2;
@@ -202,7 +203,7 @@ pub(crate) fn solve_pressure(
 ) {
     let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
     each_particle(mode, &mut parts.pressure, &parts.weight, |h, &w| {
-        *h = (ppw * (w - MIN_PARTICLE_WEIGHT).max(0.0)).min(max_p);
+        *h = b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p);
     });
     let vpp = k.velocity_per_pressure;
     for bc in bcs {
@@ -239,7 +240,7 @@ pub(crate) fn solve_damping(
         let v = body.velocity_at(p) - parts.vel[a];
         let vn = v.dot(bc.normal);
         if vn < 0.0 {
-            let damping = (lin * bc.weight).max((-quad * vn).min(0.5));
+            let damping = b2_max(lin * bc.weight, b2_min(-quad * vn, 0.5));
             let f = damping * bc.mass * vn * bc.normal;
             parts.vel[a] += k.particle_inv_mass * f;
             body.apply_linear_impulse(-f, p);
@@ -250,7 +251,7 @@ pub(crate) fn solve_damping(
             contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
                 let vn = (*vb - *va).dot(c.normal);
                 if vn < 0.0 {
-                    let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+                    let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
                     let f = damping * vn * c.normal;
                     *va += f;
                     *vb -= f;
@@ -261,7 +262,7 @@ pub(crate) fn solve_damping(
         // (which can only turn a -0.0 velocity component into +0.0).
         SolverMode::Parallel => contact_pass(grid, mode, &mut parts.vel, true, |c, va, vb| {
             let vn = (*vb - *va).dot(c.normal);
-            let damping = (lin * c.weight).max((-quad * vn).min(0.5));
+            let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
             let s = if vn < 0.0 { damping * vn } else { 0.0 };
             let f = s * c.normal;
             *va += f;
