@@ -11,26 +11,6 @@ pub fn inv_sqrt(x: f32) -> f32 {
     y * (1.5 - xhalf * y * y)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn lattice_weight_matches_liquidfun() {
-        // Two particles one stride (0.1875 m) apart with d = 0.25 m: liquidfun reports 0.250855.
-        let q = 0.1875f32 * 0.1875;
-        let w = 1.0 - q * inv_sqrt(q) * (1.0 / 0.25);
-        assert!((w - 0.250855).abs() < 1e-6, "w = {w}");
-    }
-
-    #[test]
-    fn zero_gives_finite_huge_value() {
-        let y = inv_sqrt(0.0);
-        assert!(y.is_finite() && y > 1e19);
-        assert_eq!(1.0 - 0.0 * y * 4.0, 1.0);
-    }
-}
-
 /// `b2Max(a, b)`: `a > b ? a : b` (one `maxss`; unlike `f32::max` it does not special-case NaN,
 /// which keeps the damping chain short and matches liquidfun even for NaN inputs).
 #[inline(always)]
@@ -49,5 +29,25 @@ pub fn b2_min(a: f32, b: f32) -> f32 {
         a
     } else {
         b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lattice_weight_matches_liquidfun() {
+        // Two particles one stride (0.1875 m) apart with d = 0.25 m: liquidfun reports 0.250855.
+        let q = 0.1875f32 * 0.1875;
+        let w = 1.0 - q * inv_sqrt(q) * (1.0 / 0.25);
+        assert!((w - 0.250855).abs() < 1e-6, "w = {w}");
+    }
+
+    #[test]
+    fn zero_gives_finite_huge_value() {
+        let y = inv_sqrt(0.0);
+        assert!(y.is_finite() && y > 1e19);
+        assert_eq!(1.0 - 0.0 * y * 4.0, 1.0);
     }
 }
