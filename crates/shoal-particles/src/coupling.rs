@@ -6,6 +6,7 @@ use crate::config::StepConsts;
 use crate::grid::Grid;
 use crate::storage::Particles;
 use glam::Vec2;
+use rayon::prelude::*;
 use shoal_rigid::math::cross;
 use shoal_rigid::settings::LINEAR_SLOP;
 use shoal_rigid::shape::RayCastInput;
@@ -40,21 +41,31 @@ pub(crate) fn particle_bounds(pos: &[Vec2]) -> Aabb {
 }
 
 /// Rebuilds `out` from scratch: per fixture (snapshot order), per particle in key order.
+/// Fixtures are searched in parallel if asked, each into its own list of `scratch`; the lists
+/// are joined in fixture order, so the result does not depend on it.
 pub(crate) fn update_body_contacts(
     parts: &Particles,
     grid: &Grid,
     bodies: &FluidBodies,
     k: &StepConsts,
     out: &mut Vec<BodyContact>,
+    scratch: &mut Vec<Vec<BodyContact>>,
+    parallel: bool,
 ) {
     out.clear();
-    if bodies.fixtures().is_empty() {
+    let nf = bodies.fixtures().len();
+    if nf == 0 {
         return;
     }
     let query = particle_bounds(&parts.pos).expanded(k.diameter);
-    for (fi, fixture) in bodies.fixtures().iter().enumerate() {
+    if scratch.len() < nf {
+        scratch.resize_with(nf, Vec::new);
+    }
+    let work = |(fi, list): (usize, &mut Vec<BodyContact>)| {
+        list.clear();
+        let fixture = &bodies.fixtures()[fi];
         if !fixture.fat_aabb().overlaps(&query) {
-            continue;
+            return;
         }
         let body = &bodies.bodies()[fixture.body as usize];
         let aabb = fixture.aabb();
@@ -65,7 +76,7 @@ pub(crate) fn update_body_contacts(
                 let n = pd.normal;
                 let rpn = cross(ap - body.world_center, n);
                 let inv_m = k.particle_inv_mass + body.inv_mass + body.inv_inertia * rpn * rpn;
-                out.push(BodyContact {
+                list.push(BodyContact {
                     particle: a as u32,
                     body: fixture.body,
                     fixture: fi as u32,
@@ -75,6 +86,14 @@ pub(crate) fn update_body_contacts(
                 });
             }
         });
+    };
+    if parallel {
+        scratch[..nf].par_iter_mut().enumerate().for_each(work);
+    } else {
+        scratch[..nf].iter_mut().enumerate().for_each(work);
+    }
+    for list in &scratch[..nf] {
+        out.extend_from_slice(list);
     }
 }
 

@@ -36,6 +36,7 @@ pub struct ParticleSystem {
     parts: Particles,
     grid: Grid,
     body_contacts: Vec<BodyContact>,
+    body_contact_lists: Vec<Vec<BodyContact>>,
     group_count: u32,
     profile: Option<StageTimes>,
 }
@@ -68,6 +69,7 @@ impl ParticleSystem {
             parts: Particles::default(),
             grid: Grid::default(),
             body_contacts: Vec::new(),
+            body_contact_lists: Vec::new(),
             group_count: 0,
             profile: None,
         })
@@ -376,7 +378,15 @@ impl ParticleSystem {
                 self.grid.find_contacts(pos, inv_d, sq_d, false);
             }
             let t_contacts = clock.lap();
-            update_body_contacts(&self.parts, &self.grid, bodies, &k, &mut self.body_contacts);
+            update_body_contacts(
+                &self.parts,
+                &self.grid,
+                bodies,
+                &k,
+                &mut self.body_contacts,
+                &mut self.body_contact_lists,
+                parallel,
+            );
             let t_body = clock.lap();
             if parallel {
                 stages::add_body_weights(&mut self.parts, &self.body_contacts);
