@@ -61,9 +61,19 @@ impl Grid {
                 out.reserve(room);
                 let (start, end) = (bounds[s + j] as usize, bounds[s + j + 1] as usize);
                 find_range(keys, pos, start, end, inv_d, sq_d, out);
-                for c in out.iter() {
-                    w[c.a as usize - off] += c.weight;
-                    w[c.b as usize - off] += c.weight;
+                // Contacts sharing `a` are consecutive: keep w[a] in a register over its run
+                // (same additions in the same order as through memory).
+                let mut i = 0;
+                while i < out.len() {
+                    let a = out[i].a;
+                    let mut wa = w[a as usize - off];
+                    while i < out.len() && out[i].a == a {
+                        let c = &out[i];
+                        wa += c.weight;
+                        w[c.b as usize - off] += c.weight;
+                        i += 1;
+                    }
+                    w[a as usize - off] = wa;
                 }
             }
         };
