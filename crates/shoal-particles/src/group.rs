@@ -51,16 +51,9 @@ impl ParticleGroupDef {
                 "only circles and polygons can be filled",
             ));
         }
-        // Shapes were validated when built; only guard against non-finite numbers here
-        // (`Shape::validate` rejects boxes whose vertex order differs from the hull's).
-        let aabb = self.shape.compute_aabb(&Transform::IDENTITY);
-        if !(aabb.lower.is_finite() && aabb.upper.is_finite()) {
-            return Err(invalid(
-                "ParticleGroupDef.shape",
-                &self.shape,
-                "shape must be finite",
-            ));
-        }
+        self.shape
+            .validate()
+            .map_err(|_| invalid("ParticleGroupDef.shape", &self.shape, "shape is invalid"))?;
         check_finite_vec("ParticleGroupDef.position", self.position)?;
         check_finite("ParticleGroupDef.angle", self.angle)?;
         check_finite_vec("ParticleGroupDef.linear_velocity", self.linear_velocity)?;
