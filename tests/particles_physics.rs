@@ -435,3 +435,56 @@ fn particle_body_exchange_conserves_momentum() {
         );
     }
 }
+
+#[test]
+fn body_contacts_for_every_shape_kind() {
+    // One particle 0.1 m from a circle, an edge and a polygon face, and one inside the polygon:
+    // weight = 1 - distance/d (d = 0.25 m), normal from the particle towards the body, and a
+    // weight above 1 inside the polygon (negative distance).
+    use shoal_rigid::{CircleShape, EdgeShape};
+    let mut walls = FluidBodies::new();
+    walls.push_body(FluidBodyDesc::fixed(0, Transform::IDENTITY));
+    walls.push_fixture(
+        0,
+        CircleShape::new(Vec2::new(-5.0, 0.0), 0.5).unwrap().into(),
+    );
+    walls.push_fixture(
+        1,
+        EdgeShape::new(Vec2::new(5.0, -1.0), Vec2::new(5.0, 1.0))
+            .unwrap()
+            .into(),
+    );
+    walls.push_fixture(
+        2,
+        PolygonShape::new_oriented_box(0.5, 0.5, Vec2::new(0.0, 5.0), 0.0)
+            .unwrap()
+            .into(),
+    );
+    let mut system =
+        ParticleSystem::new(scenes::paper_def(Vec2::ZERO, SolverMode::LiquidfunOrder)).unwrap();
+    let cases = [
+        (Vec2::new(-5.0, 0.6), 0.1, Vec2::new(0.0, -1.0)),
+        (Vec2::new(5.1, 0.0), 0.1, Vec2::new(-1.0, 0.0)),
+        (Vec2::new(0.0, 4.4), 0.1, Vec2::new(0.0, 1.0)),
+        (Vec2::new(0.0, 5.4), -0.1, Vec2::new(0.0, -1.0)),
+    ];
+    let handles: Vec<_> = cases
+        .iter()
+        .map(|c| system.create_particle(c.0, Vec2::ZERO, 0).unwrap())
+        .collect();
+    system.step(DT, &mut walls).unwrap();
+    assert_eq!(system.body_contacts().len(), 4);
+    for (h, (_, dist, normal)) in handles.iter().zip(cases) {
+        let slot = system.index_of(*h).unwrap() as u32;
+        let bc = system
+            .body_contacts()
+            .iter()
+            .find(|c| c.particle == slot)
+            .unwrap();
+        // Float32 geometry around coordinates of 5 m: 1e-5 covers the rounding.
+        assert!((bc.weight - (1.0 - dist / 0.25)).abs() < 1e-5, "{bc:?}");
+        assert!((bc.normal - normal).length() < 1e-5, "{bc:?}");
+        // A static body: the contact mass is the particle's own.
+        assert!((bc.mass - system.particle_mass()).abs() < 1e-9);
+    }
+}
