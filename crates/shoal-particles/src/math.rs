@@ -11,6 +11,27 @@ pub fn inv_sqrt(x: f32) -> f32 {
     y * (1.5 - xhalf * y * y)
 }
 
+/// `b2Max(a, b)`: `a > b ? a : b` (one `maxss`; unlike `f32::max` it does not special-case NaN,
+/// which keeps the damping chain short and matches liquidfun even for NaN inputs).
+#[inline(always)]
+pub fn b2_max(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `b2Min(a, b)`: `a < b ? a : b`.
+#[inline(always)]
+pub fn b2_min(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -36,6 +36,7 @@ pub struct ParticleSystem {
     parts: Particles,
     grid: Grid,
     body_contacts: Vec<BodyContact>,
+    body_contact_lists: Vec<Vec<BodyContact>>,
     group_count: u32,
     profile: Option<StageTimes>,
 }
@@ -68,6 +69,7 @@ impl ParticleSystem {
             parts: Particles::default(),
             grid: Grid::default(),
             body_contacts: Vec::new(),
+            body_contact_lists: Vec::new(),
             group_count: 0,
             profile: None,
         })
@@ -365,16 +367,32 @@ impl ParticleSystem {
             }
             let t_sort = clock.lap();
             self.grid.build_strips();
-            self.grid.find_contacts(
-                &self.parts.pos,
-                k.inv_diameter,
-                k.squared_diameter,
+            if parallel {
+                // Weights are summed as each row's contacts are found; body weights come after.
+                let (pos, w) = (&self.parts.pos, &mut self.parts.weight);
+                let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
+                self.grid.find_contacts_weighted(pos, inv_d, sq_d, w);
+            } else {
+                let pos = &self.parts.pos;
+                let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
+                self.grid.find_contacts(pos, inv_d, sq_d, false);
+            }
+            let t_contacts = clock.lap();
+            update_body_contacts(
+                &self.parts,
+                &self.grid,
+                bodies,
+                &k,
+                &mut self.body_contacts,
+                &mut self.body_contact_lists,
                 parallel,
             );
-            let t_contacts = clock.lap();
-            update_body_contacts(&self.parts, &self.grid, bodies, &k, &mut self.body_contacts);
             let t_body = clock.lap();
-            stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+            if parallel {
+                stages::add_body_weights(&mut self.parts, &self.body_contacts);
+            } else {
+                stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+            }
             let t_weight = clock.lap();
             stages::solve_force(&mut self.parts, &k, mode);
             stages::solve_gravity(&mut self.parts, &k, mode);
@@ -433,5 +451,59 @@ impl Clock {
             }
             None => 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(max_count: usize) -> ParticleSystem {
+        ParticleSystem::new(ParticleSystemDef {
+            radius: 0.125,
+            density: 0.005,
+            max_count,
+            ..Default::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn max_count_is_enforced_and_freed_by_destruction() {
+        let mut s = system(2);
+        let a = s.create_particle(Vec2::ZERO, Vec2::ZERO, 0).unwrap();
+        s.create_particle(Vec2::X, Vec2::ZERO, 0).unwrap();
+        assert_eq!(
+            s.create_particle(Vec2::Y, Vec2::ZERO, 0),
+            Err(ParticleError::Full { max_count: 2 })
+        );
+        s.destroy_particle(a).unwrap();
+        assert!(s.create_particle(Vec2::Y, Vec2::ZERO, 0).is_ok());
+    }
+
+    #[test]
+    fn destroyed_particles_leave_at_the_next_step_and_handles_survive() {
+        let mut s = system(0);
+        let hs: Vec<_> = (0..10)
+            .map(|i| {
+                s.create_particle(Vec2::new(i as f32, 0.0), Vec2::ZERO, i)
+                    .unwrap()
+            })
+            .collect();
+        s.destroy_particle(hs[3]).unwrap();
+        assert_eq!(s.len(), 10, "still readable until the step");
+        assert!(s.destroy_particle(hs[3]).is_err());
+        s.step(0.001, &mut FluidBodies::new()).unwrap();
+        assert_eq!(s.len(), 9);
+        for (i, &h) in hs.iter().enumerate().filter(|(i, _)| *i != 3) {
+            let slot = s.index_of(h).unwrap();
+            assert_eq!(s.positions()[slot], Vec2::new(i as f32, 0.0));
+            assert_eq!(s.colors()[slot], i as u32);
+        }
+        // The freed handle entry is reused with a new generation.
+        let fresh = s.create_particle(Vec2::ZERO, Vec2::ZERO, 0).unwrap();
+        assert_eq!(fresh.index, hs[3].index);
+        assert_ne!(fresh.generation, hs[3].generation);
+        assert!(s.position(hs[3]).is_err());
     }
 }
