@@ -68,6 +68,8 @@ pub struct Simulation {
     pub settings: StepSettings,
     steps: u64,
     coupling: RigidCoupling,
+    /// The swimmer's bodies, listed once (they never change), for the per-step check.
+    swimmer_bodies: Vec<shoal_rigid::BodyHandle>,
 }
 
 impl Simulation {
@@ -94,9 +96,11 @@ impl Simulation {
         let mut world = World::new(Vec2::ZERO);
         let swimmer = Swimmer::build(swimmer, &mut world, center, heading)?;
         environment.setup(&mut world, &swimmer)?;
+        let swimmer_bodies = swimmer.bodies();
         Ok(Simulation {
             world,
             swimmer,
+            swimmer_bodies,
             environment,
             source,
             settings,
@@ -148,7 +152,7 @@ impl Simulation {
     }
 
     fn check_stable(&self) -> EnvResult<()> {
-        for b in self.swimmer.bodies() {
+        for &b in &self.swimmer_bodies {
             let body = self.world.body(b);
             if !(body.position().is_finite()
                 && body.linear_velocity().is_finite()
