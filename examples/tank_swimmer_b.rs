@@ -11,6 +11,8 @@ use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{Rng, SeedableRng};
 use shoal::env::{run_recorded, Recorder, Simulation, StepSettings, SwimmerSpec, Tank, TankDef};
+use shoal::frames::FrameRecorder;
+use shoal::render::{ParticleColouring, RenderStyle};
 use shoal::swimmers::Chemotaxis;
 use std::path::PathBuf;
 
@@ -34,6 +36,12 @@ struct Args {
     /// Seconds between recorded samples.
     #[arg(long, default_value_t = 0.05)]
     record_every: f64,
+    /// Also write PNG frames (and DIR/animation.gif) of the swimmer and its water here.
+    #[arg(long)]
+    frames: Option<PathBuf>,
+    /// Steps between frames.
+    #[arg(long, default_value_t = 40)]
+    frame_every: u64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -78,12 +86,44 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     bar.set_style(ProgressStyle::with_template(
         "{bar:40} {pos}/{len} steps  {elapsed_precise} elapsed, eta {eta}",
     )?);
-    let summary = run_recorded(&mut sim, steps, &mut recorder, |i| {
+    let mut frames = match &args.frames {
+        Some(dir) => {
+            // Particles coloured by speed: the swimmer's wake moves at up to a few m/s.
+            let style = RenderStyle {
+                colouring: ParticleColouring::BySpeed { max_speed: 2.0 },
+                ..RenderStyle::default()
+            };
+            Some(FrameRecorder::new(
+                dir,
+                args.frame_every,
+                12.0,
+                (600, 600),
+                style,
+                true,
+            )?)
+        }
+        None => None,
+    };
+    let mut frame_error = None;
+    let summary = run_recorded(&mut sim, steps, &mut recorder, |i, sim| {
         if i % 100 == 0 {
             bar.set_position(i);
         }
+        if let Some(f) = &mut frames {
+            if let Err(e) = f.observe(sim) {
+                frame_error.get_or_insert(e);
+            }
+        }
     })?;
     bar.finish_and_clear();
+    if let Some(e) = frame_error {
+        return Err(e.into());
+    }
+    if let Some(f) = frames {
+        let n = f.frames_written();
+        f.finish()?;
+        println!("{n} frames in {}", args.frames.as_ref().unwrap().display());
+    }
     std::fs::write(
         args.out.join("summary.json"),
         serde_json::to_string_pretty(&summary)?,

@@ -113,7 +113,7 @@ pub fn run_gait(
     )?;
     let mut recorder = Recorder::new(10)?.with_csv(out.join(format!("{}.csv", run.name)))?;
     let steps = (duration / settings.dt as f64).round() as u64;
-    let summary = run_recorded(&mut sim, steps, &mut recorder, |_| {})?;
+    let summary = run_recorded(&mut sim, steps, &mut recorder, |_, _| {})?;
     let active = (duration - start_time).max(settings.dt as f64) as f32;
     let at_start = recorder
         .samples()

@@ -9,3 +9,4 @@ pub use shoal_rigid as rigid;
 pub use shoal_swimmers as swimmers;
 
 pub mod experiments;
+pub mod frames;

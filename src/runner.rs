@@ -303,7 +303,7 @@ fn run_one(
     let steps = scenario.steps();
     // Counted in chunks: a shared atomic per step would cost more than the bar is worth.
     const CHUNK: u64 = 100;
-    let summary = run_recorded(&mut sim, steps, &mut recorder, |i| {
+    let summary = run_recorded(&mut sim, steps, &mut recorder, |i, _| {
         if i % CHUNK == 0 {
             bar.inc(CHUNK);
         }

@@ -26,7 +26,7 @@ fn run(kind: Chemotaxis, center: Vec2, heading: f32, seconds: f64) -> RunSummary
     .unwrap();
     let mut rec = Recorder::new(100).unwrap();
     let steps = (seconds / settings.dt as f64).round() as u64;
-    let s = run_recorded(&mut sim, steps, &mut rec, |_| {}).unwrap();
+    let s = run_recorded(&mut sim, steps, &mut rec, |_, _| {}).unwrap();
     eprintln!(
         "{kind:?} from {center} heading {heading}: distance {:.2} -> {:.2} m (closest {:.2})",
         s.initial_distance_to_source, s.final_distance_to_source, s.min_distance_to_source

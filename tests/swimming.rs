@@ -34,7 +34,7 @@ fn run(spec: &SwimmerSpec, env: Box<dyn Environment>, center: Vec2, seconds: f64
     let mut sim = Simulation::new(spec, center, 0.0, env, Vec2::new(100.0, 0.0), settings).unwrap();
     let mut rec = Recorder::new(50).unwrap();
     let steps = (seconds / settings.dt as f64).round() as u64;
-    run_recorded(&mut sim, steps, &mut rec, |_| {}).unwrap()
+    run_recorded(&mut sim, steps, &mut rec, |_, _| {}).unwrap()
 }
 
 fn forward(s: &RunSummary) -> f32 {

@@ -38,12 +38,13 @@ pub struct RunSummary {
 }
 
 /// Runs `sim` for `steps` steps, recording into `recorder` (a sample at the start and every
-/// `recorder.interval_steps` steps), calling `progress(step)` after every step.
+/// `recorder.interval_steps` steps), calling `observe(step, &sim)` after every step (progress
+/// bars, frames).
 pub fn run_recorded(
     sim: &mut Simulation,
     steps: u64,
     recorder: &mut Recorder,
-    mut progress: impl FnMut(u64),
+    mut observe: impl FnMut(u64, &Simulation),
 ) -> EnvResult<RunSummary> {
     let clock = std::time::Instant::now();
     let start = sim.pose();
@@ -69,7 +70,7 @@ pub fn run_recorded(
             samples += 1;
             recorder.push(sample)?;
         }
-        progress(i);
+        observe(i, sim);
     }
     let end = sim.pose();
     Ok(RunSummary {
