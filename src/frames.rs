@@ -92,6 +92,7 @@ pub struct FrameRecorder {
     centers: Vec<Vec2>,
     fronts: Vec<Vec2>,
     written: usize,
+    window: (f64, f64),
 }
 
 impl FrameRecorder {
@@ -129,7 +130,13 @@ impl FrameRecorder {
             centers: Vec::new(),
             fronts: Vec::new(),
             written: 0,
+            window: (f64::NEG_INFINITY, f64::INFINITY),
         })
+    }
+
+    /// Draws frames only for simulated times in `[from, to]` s (trails are still kept outside).
+    pub fn set_window(&mut self, from: f64, to: f64) {
+        self.window = (from, to);
     }
 
     /// Call after every step: extends the trails and draws a frame when one is due.
@@ -139,7 +146,9 @@ impl FrameRecorder {
             self.centers.push(pose.center);
             self.fronts.push(pose.front);
         }
-        if sim.steps() % self.every != 0 {
+        // Half a step of slack: times are counted in f32 steps and must not fall off the ends.
+        let (t, slack) = (sim.time(), 0.5 * sim.settings.dt as f64);
+        if sim.steps() % self.every != 0 || t < self.window.0 - slack || t > self.window.1 + slack {
             return Ok(());
         }
         let frame = frame_of(sim, &self.centers, &self.fronts);
@@ -165,4 +174,53 @@ impl FrameRecorder {
         }
         Ok(())
     }
+}
+
+/// What `shoal render` draws.
+#[derive(Clone, Debug)]
+pub struct RenderOptions {
+    /// Index of the run of the scenario's set.
+    pub run: usize,
+    /// Steps between frames.
+    pub every: u64,
+    /// First and last simulated time drawn, s.
+    pub from: f64,
+    /// Last simulated time drawn (and where the run stops), s.
+    pub to: f64,
+    /// Width of the view, m (the camera follows the swimmer).
+    pub view_m: f32,
+    /// Image size, px.
+    pub pixels: (u32, u32),
+    /// Also write `animation.gif`.
+    pub gif: bool,
+    /// Also encode `animation.mp4` with ffmpeg (a clear error if it is not installed).
+    pub mp4: bool,
+}
+
+/// Runs run `opt.run` of `scenario` up to `opt.to` seconds, writing frames into `out`; returns
+/// the number of frames. Particles are coloured by speed (0–2 m/s).
+pub fn render_scenario(
+    scenario: &shoal_env::Scenario,
+    out: &Path,
+    opt: &RenderOptions,
+) -> Result<usize, Box<dyn std::error::Error>> {
+    let mut sim = scenario.simulation(opt.run)?;
+    let style = RenderStyle {
+        colouring: shoal_render::ParticleColouring::BySpeed { max_speed: 2.0 },
+        ..RenderStyle::default()
+    };
+    let mut frames = FrameRecorder::new(out, opt.every, opt.view_m, opt.pixels, style, opt.gif)?;
+    frames.set_window(opt.from, opt.to);
+    let steps = (opt.to.min(scenario.duration) / sim.settings.dt as f64).round() as u64;
+    for _ in 0..steps {
+        sim.step()?;
+        frames.observe(&sim)?;
+    }
+    let n = frames.frames_written();
+    frames.finish()?;
+    if opt.mp4 && n > 0 {
+        let fps = 1.0 / (opt.every as f32 * sim.settings.dt);
+        shoal_render::encode_mp4_with_ffmpeg(out, fps, out.join("animation.mp4"))?;
+    }
+    Ok(n)
 }

@@ -90,3 +90,52 @@ fn frame_sequence_has_the_expected_count() {
     assert_eq!(n, 3);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `shoal render` draws the frames of a scenario's window: 0.1 s to 0.3 s every 50 steps gives
+/// the frames at steps 100, 150, 200, 250 and 300.
+#[test]
+fn shoal_render_writes_the_window_of_frames() {
+    let dir = std::env::temp_dir().join(format!("shoal_render_cli_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("tiny.ron");
+    std::fs::write(
+        &scenario,
+        r#"(
+    description: "tiny",
+    environment: NoFluid,
+    swimmer: Triangle(control: OpenLoop(amplitude_left: 0.5, amplitude_right: 0.5, phase_left: 0.0, phase_right: 0.0)),
+    source: (3.0, 0.0),
+    starts: List([(center: (0.0, 0.0), heading: 0.0)]),
+    duration: 1.0,
+)"#,
+    )
+    .unwrap();
+    let frames = dir.join("frames");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_shoal"))
+        .args([
+            "render",
+            scenario.to_str().unwrap(),
+            "--out",
+            frames.to_str().unwrap(),
+        ])
+        .args([
+            "--every", "50", "--from", "0.1", "--to", "0.3", "--size", "120",
+        ])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let pngs = std::fs::read_dir(&frames)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "png")
+        })
+        .count();
+    assert_eq!(pngs, 5);
+    assert!(frames.join("animation.gif").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,6 +1,7 @@
 //! `shoal`: run and check scenario files (documented in docs/cli.md).
 //!
 //! `shoal run SCENARIO.ron [--out DIR] [--runs N] [--seed S] [--duration SECONDS] [--threads T]`
+//! `shoal render SCENARIO.ron --out DIR [--run I] [--every N] [--from T] [--to T] [--mp4]`
 //! `shoal validate FILE...`
 
 use clap::{Parser, Subcommand};
@@ -45,6 +46,38 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Draw one run of a scenario as PNG frames (and an animated GIF, or an MP4 through ffmpeg).
+    Render {
+        /// The scenario file (RON).
+        scenario: PathBuf,
+        /// Output folder for the frames.
+        #[arg(long)]
+        out: PathBuf,
+        /// Which run of the set.
+        #[arg(long, default_value_t = 0)]
+        run: usize,
+        /// Steps between frames.
+        #[arg(long, default_value_t = 40)]
+        every: u64,
+        /// First simulated time drawn, s.
+        #[arg(long, default_value_t = 0.0)]
+        from: f64,
+        /// Last simulated time drawn, s [default: the scenario's duration].
+        #[arg(long)]
+        to: Option<f64>,
+        /// Width of the view, m.
+        #[arg(long, default_value_t = 12.0)]
+        view: f32,
+        /// Image width and height, px.
+        #[arg(long, default_value_t = 600)]
+        size: u32,
+        /// Skip the animated GIF.
+        #[arg(long)]
+        no_gif: bool,
+        /// Also encode an MP4 with ffmpeg.
+        #[arg(long)]
+        mp4: bool,
+    },
     /// Check scenario files without running them.
     Validate {
         /// Scenario files (RON).
@@ -56,6 +89,43 @@ enum Command {
 fn main() -> ExitCode {
     match Cli::parse().command {
         Command::Validate { files } => validate(&files),
+        Command::Render {
+            scenario,
+            out,
+            run,
+            every,
+            from,
+            to,
+            view,
+            size,
+            no_gif,
+            mp4,
+        } => {
+            let result = (|| -> Result<usize, Box<dyn std::error::Error>> {
+                let s = Scenario::load(&scenario)?;
+                let opt = shoal::frames::RenderOptions {
+                    run,
+                    every,
+                    from,
+                    to: to.unwrap_or(s.duration),
+                    view_m: view,
+                    pixels: (size, size),
+                    gif: !no_gif,
+                    mp4,
+                };
+                shoal::frames::render_scenario(&s, &out, &opt)
+            })();
+            match result {
+                Ok(n) => {
+                    eprintln!("{n} frames in {}", out.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Command::Run {
             scenario,
             out,
