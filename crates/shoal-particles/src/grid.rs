@@ -82,6 +82,9 @@ pub(crate) struct Grid {
     /// Longest strip list seen so far; every list is kept at least this long (plus a margin),
     /// so rows trading places between strips do not make lists grow in steady state.
     pub(crate) high_water: usize,
+    /// Weight contributions into the first row of each parallel job (by slot; see
+    /// `find_contacts_weighted`).
+    pub(crate) weight_carry: Vec<f32>,
 }
 
 impl Grid {
@@ -104,6 +107,16 @@ impl Grid {
         if zombie.iter().any(|&z| z) {
             self.order
                 .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
+        } else if parallel && !liquidfun_ties {
+            // Keys and the chunk sorts in one parallel pass (one worker wake-up).
+            self.order.resize(pos.len(), (0, 0));
+            let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
+            if !(chunks_ok && nearly_sorted_insertion(&mut self.order)) {
+                // (key, old slot) pairs are unique, so every sort gives the same order.
+                self.order.par_sort_unstable();
+            }
+            self.extract_order(true);
+            return;
         } else if parallel {
             self.order.par_extend(pos.par_iter().enumerate().map(key));
         } else {
@@ -123,10 +136,26 @@ impl Grid {
                 self.order.sort_unstable();
             }
         }
-        self.perm.clear();
-        self.perm.extend(self.order.iter().map(|&(_, i)| i));
-        self.keys.clear();
-        self.keys.extend(self.order.iter().map(|&(k, _)| k));
+        self.extract_order(parallel);
+    }
+
+    /// Splits the sorted pairs into `perm` and `keys` (side by side if `parallel`).
+    fn extract_order(&mut self, parallel: bool) {
+        let (order, perm, keys) = (&self.order, &mut self.perm, &mut self.keys);
+        let mut perms = || {
+            perm.clear();
+            perm.extend(order.iter().map(|&(_, i)| i));
+        };
+        let mut keys = || {
+            keys.clear();
+            keys.extend(order.iter().map(|&(k, _)| k));
+        };
+        if parallel {
+            rayon::join(perms, keys);
+        } else {
+            perms();
+            keys();
+        }
     }
 
     /// Cuts the sorted slots into strips, one per non-empty row.
@@ -204,6 +233,26 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
         .map(nearly_sorted_insertion)
         .reduce(|| true, |a, b| a && b);
     chunks_ok && nearly_sorted_insertion(v)
+}
+
+/// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
+/// chunks of it, in parallel; false if some chunk gave up.
+fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
+    const CHUNK: usize = 4096;
+    order
+        .par_chunks_mut(CHUNK)
+        .zip(pos.par_chunks(CHUNK))
+        .enumerate()
+        .map(|(c, (o, p))| {
+            for (j, (slot, q)) in o.iter_mut().zip(p).enumerate() {
+                *slot = (
+                    key_of_scaled(inv_d * q.x, inv_d * q.y),
+                    (c * CHUNK + j) as u32,
+                );
+            }
+            nearly_sorted_insertion(o)
+        })
+        .reduce(|| true, |a, b| a && b)
 }
 
 /// Insertion sort for input that is already almost in order (the previous step's order, with

@@ -38,10 +38,13 @@ impl Grid {
         self.high_water = self.high_water.max(longest);
     }
 
-    /// [`Grid::find_contacts`] that also sums the contact weights into `weight` (zeroed first)
-    /// while each row's fresh list is still in cache. Rows are processed strip-parallel (even
-    /// strips, then odd strips, see `strips.rs`), so the contact lists are the same as
-    /// `find_contacts`'s and the weight sums are in a fixed order, whatever the thread count.
+    /// [`Grid::find_contacts`] that also sums the contact weights into `weight` while each
+    /// row's fresh list is still in cache, all rows at once. Jobs of `strips::CHUNK` rows
+    /// run in parallel; a job's contacts reaching into the next job's first row are summed
+    /// in a carry buffer and added after the pass. The jobs are fixed by the strips alone, so
+    /// the contact lists are `find_contacts`'s and every weight is summed in the same order,
+    /// whatever the thread count: a particle gets its previous row's contacts, then its own
+    /// row's (in list order), then, if it opens a job, that carry.
     pub fn find_contacts_weighted(
         &mut self,
         pos: &[Vec2],
@@ -49,36 +52,46 @@ impl Grid {
         sq_d: f32,
         weight: &mut [f32],
     ) {
-        weight.fill(0.0);
         let strips = self.strip_count();
         let keys = &self.keys;
         let bounds = &self.strip_bounds;
         let room = self.high_water + self.high_water / 4 + 64;
-        let job = |s: usize, off: usize, w: &mut [f32], lists: &mut [Vec<Contact>]| {
-            for j in (0..lists.len()).step_by(2) {
-                let out = &mut lists[j];
+        self.weight_carry.resize(weight.len(), 0.0);
+        let job = |piece: crate::strips::ChunkPiece<'_, f32, Vec<Contact>>| {
+            let (w, carry, off) = (piece.data, piece.carry, piece.offset);
+            w.fill(0.0);
+            let end = off + w.len();
+            let last = piece.lists.len() - 1;
+            for (j, out) in piece.lists.iter_mut().enumerate() {
                 out.clear();
                 out.reserve(room);
-                let (start, end) = (bounds[s + j] as usize, bounds[s + j + 1] as usize);
-                find_range(keys, pos, start, end, inv_d, sq_d, out);
-                // Contacts sharing `a` are consecutive: keep w[a] in a register over its run
-                // (same additions in the same order as through memory).
-                let mut i = 0;
-                while i < out.len() {
-                    let a = out[i].a;
-                    let mut wa = w[a as usize - off];
-                    while i < out.len() && out[i].a == a {
-                        let c = &out[i];
-                        wa += c.weight;
-                        w[c.b as usize - off] += c.weight;
-                        i += 1;
-                    }
-                    w[a as usize - off] = wa;
+                let s = piece.strip + j;
+                let (start, stop) = (bounds[s] as usize, bounds[s + 1] as usize);
+                find_range(keys, pos, start, stop, inv_d, sq_d, out);
+                if j == last && !carry.is_empty() {
+                    let next = (bounds[(s + 2).min(strips)] as usize) - end;
+                    carry[..next].fill(0.0);
+                    sum_weights(out, off, w, |w, b, x| {
+                        if b < end {
+                            w[b - off] += x;
+                        } else {
+                            carry[b - end] += x;
+                        }
+                    });
+                } else {
+                    sum_weights(out, off, w, |w, b, x| w[b - off] += x);
                 }
             }
         };
-        for parity in 0..2 {
-            crate::strips::for_parity_with(weight, &mut self.strip_contacts, bounds, parity, &job);
+        let (carry, lists) = (&mut self.weight_carry, &mut self.strip_contacts);
+        crate::strips::for_chunks(weight, carry, lists, bounds, &job);
+        let mut s = crate::strips::CHUNK;
+        while s < strips {
+            let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);
+            for (w, c) in weight[lo..hi].iter_mut().zip(&self.weight_carry[lo..hi]) {
+                *w += *c;
+            }
+            s += crate::strips::CHUNK;
         }
         let longest = self.strip_contacts[..strips]
             .iter()
@@ -86,6 +99,30 @@ impl Grid {
             .max()
             .unwrap_or(0);
         self.high_water = self.high_water.max(longest);
+    }
+}
+
+/// Adds each contact's weight to both ends, `a` through `w` (slot `a - off`) and `b` through
+/// `add_b`. Contacts sharing `a` are consecutive: w[a] stays in a register over its run (the
+/// same additions in the same order as through memory).
+#[inline(always)]
+fn sum_weights(
+    list: &[Contact],
+    off: usize,
+    w: &mut [f32],
+    mut add_b: impl FnMut(&mut [f32], usize, f32),
+) {
+    let mut i = 0;
+    while i < list.len() {
+        let a = list[i].a;
+        let mut wa = w[a as usize - off];
+        while i < list.len() && list[i].a == a {
+            let c = &list[i];
+            wa += c.weight;
+            add_b(w, c.b as usize, c.weight);
+            i += 1;
+        }
+        w[a as usize - off] = wa;
     }
 }
 

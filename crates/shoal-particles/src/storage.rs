@@ -5,7 +5,6 @@
 //! meaningful until the next step; a [`ParticleHandle`] stays valid for a particle's lifetime.
 
 use glam::Vec2;
-use rayon::prelude::*;
 
 /// Stable identity of a particle. Handles of destroyed particles are recycled with a new
 /// generation, so a stale handle is detected rather than aliased.
@@ -148,38 +147,66 @@ impl Particles {
             self.zombie_count = 0;
         }
         let n = perm.len();
-        gather(&mut self.pos, &mut self.scratch_vec2, perm, parallel);
-        gather(&mut self.vel, &mut self.scratch_vec2, perm, parallel);
-        if self.has_force {
-            gather(&mut self.force, &mut self.scratch_vec2, perm, parallel);
+        let has_force = self.has_force;
+        // Two tasks (one wake-up of a worker instead of one per array): the Vec2 arrays in
+        // one, the u32 arrays and the handle table in the other. Each gather is a plain
+        // copy, so the result does not depend on the thread count.
+        let vec2s = |scratch: &mut Vec<Vec2>,
+                     pos: &mut Vec<Vec2>,
+                     vel: &mut Vec<Vec2>,
+                     force: &mut Vec<Vec2>| {
+            gather(pos, scratch, perm);
+            gather(vel, scratch, perm);
+            if has_force {
+                gather(force, scratch, perm);
+            } else {
+                force.truncate(n);
+            }
+        };
+        let u32s = |scratch: &mut Vec<u32>,
+                    group: &mut Vec<u32>,
+                    color: &mut Vec<u32>,
+                    handle: &mut Vec<u32>,
+                    handle_slot: &mut [u32]| {
+            gather(group, scratch, perm);
+            gather(color, scratch, perm);
+            gather(handle, scratch, perm);
+            for (slot, &h) in handle.iter().enumerate() {
+                handle_slot[h as usize] = slot as u32;
+            }
+        };
+        let (sv, pos, vel, force) = (
+            &mut self.scratch_vec2,
+            &mut self.pos,
+            &mut self.vel,
+            &mut self.force,
+        );
+        let (su, group, color, handle, handle_slot) = (
+            &mut self.scratch_u32,
+            &mut self.group,
+            &mut self.color,
+            &mut self.handle,
+            &mut self.handle_slot[..],
+        );
+        if parallel {
+            rayon::join(
+                || vec2s(sv, pos, vel, force),
+                || u32s(su, group, color, handle, handle_slot),
+            );
         } else {
-            self.force.truncate(n);
+            vec2s(sv, pos, vel, force);
+            u32s(su, group, color, handle, handle_slot);
         }
-        gather(&mut self.group, &mut self.scratch_u32, perm, parallel);
-        gather(&mut self.color, &mut self.scratch_u32, perm, parallel);
-        gather(&mut self.handle, &mut self.scratch_u32, perm, parallel);
         self.zombie.clear();
         self.zombie.resize(n, false);
         self.weight.resize(n, 0.0);
         self.pressure.resize(n, 0.0);
-        for (slot, &h) in self.handle.iter().enumerate() {
-            self.handle_slot[h as usize] = slot as u32;
-        }
     }
 }
 
 /// `data = [data[perm[0]], data[perm[1]], ...]`, through a reused scratch buffer.
-fn gather<T: Copy + Send + Sync>(
-    data: &mut Vec<T>,
-    scratch: &mut Vec<T>,
-    perm: &[u32],
-    parallel: bool,
-) {
+fn gather<T: Copy>(data: &mut Vec<T>, scratch: &mut Vec<T>, perm: &[u32]) {
     scratch.clear();
-    if parallel {
-        scratch.par_extend(perm.par_iter().map(|&i| data[i as usize]));
-    } else {
-        scratch.extend(perm.iter().map(|&i| data[i as usize]));
-    }
+    scratch.extend(perm.iter().map(|&i| data[i as usize]));
     std::mem::swap(data, scratch);
 }

@@ -56,71 +56,87 @@ fn run<T, F>(
     );
 }
 
-/// [`for_parity`] that also hands each job its strips' entries `lists[s .. s + SPAN]`
-/// (clamped), split alongside `data`.
-pub(crate) fn for_parity_with<T, L, F>(
+/// Strips per job of [`for_chunks`]. Fixed (not derived from the thread count), so the
+/// results of the jobs and of their carries do not depend on it.
+pub(crate) const CHUNK: usize = 4;
+
+/// One piece of a [`for_chunks`] job.
+pub(crate) struct ChunkPiece<'a, T, L> {
+    /// First strip of the job (a multiple of [`CHUNK`]).
+    pub strip: usize,
+    /// Slot of the first particle of `data`.
+    pub offset: usize,
+    /// Slots of strips `strip .. strip + CHUNK` (clamped).
+    pub data: &'a mut [T],
+    /// Room for the contributions to the next job's first strip, by slot from
+    /// `offset + data.len()` (longer than that strip; empty for the last job).
+    pub carry: &'a mut [T],
+    /// The job's strips' entries of `lists`.
+    pub lists: &'a mut [L],
+}
+
+/// Calls `f` once per group of [`CHUNK`] consecutive strips, all jobs at the same time: a job
+/// writes its own slots of `data` and, for contacts reaching into the next job's first strip,
+/// its `carry`, a piece of `carry` (as long as `data`) lying over the next job's slots. The
+/// caller adds the carries in afterwards.
+pub(crate) fn for_chunks<T, L, F>(
     data: &mut [T],
+    carry: &mut [T],
     lists: &mut [L],
     bounds: &[u32],
-    parity: usize,
     f: &F,
 ) where
     T: Send,
     L: Send,
-    F: Fn(usize, usize, &mut [T], &mut [L]) + Sync,
+    F: Fn(ChunkPiece<'_, T, L>) + Sync,
 {
     let strips = bounds.len() - 1;
-    if parity >= strips {
+    if strips == 0 {
         return;
     }
-    let jobs = (strips - parity).div_ceil(SPAN);
-    let lists = &mut lists[..strips];
-    run_with(data, 0, lists, 0, bounds, parity, (0, jobs), f);
+    let jobs = strips.div_ceil(CHUNK);
+    let first = bounds[CHUNK.min(strips)] as usize;
+    let carry = &mut carry[first..];
+    run_chunks(data, 0, carry, &mut lists[..strips], bounds, (0, jobs), f);
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run_with<T, L, F>(
+/// Slot where job `k` starts.
+fn chunk_start(bounds: &[u32], k: usize) -> usize {
+    bounds[(CHUNK * k).min(bounds.len() - 1)] as usize
+}
+
+fn run_chunks<T, L, F>(
     data: &mut [T],
     offset: usize,
+    carry: &mut [T],
     lists: &mut [L],
-    list_offset: usize,
     bounds: &[u32],
-    parity: usize,
     (k0, k1): (usize, usize),
     f: &F,
 ) where
     T: Send,
     L: Send,
-    F: Fn(usize, usize, &mut [T], &mut [L]) + Sync,
+    F: Fn(ChunkPiece<'_, T, L>) + Sync,
 {
-    let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
-        let s = parity + SPAN * k0;
-        let e = (s + SPAN).min(strips);
-        let (lo, hi) = (bounds[s] as usize, bounds[e] as usize);
-        let piece = &mut data[lo - offset..hi - offset];
-        f(s, lo, piece, &mut lists[s - list_offset..e - list_offset]);
+        f(ChunkPiece {
+            strip: CHUNK * k0,
+            offset,
+            data,
+            carry,
+            lists,
+        });
         return;
     }
     let km = (k0 + k1) / 2;
-    let cut_strip = parity + SPAN * km;
-    let cut = bounds[cut_strip] as usize;
+    let cut = chunk_start(bounds, km);
     let (left, right) = data.split_at_mut(cut - offset);
-    let (lleft, lright) = lists.split_at_mut(cut_strip - list_offset);
+    let carry_cut = chunk_start(bounds, km + 1) - chunk_start(bounds, k0 + 1);
+    let (cleft, cright) = carry.split_at_mut(carry_cut);
+    let (lleft, lright) = lists.split_at_mut(CHUNK * (km - k0));
     rayon::join(
-        || {
-            run_with(
-                left,
-                offset,
-                lleft,
-                list_offset,
-                bounds,
-                parity,
-                (k0, km),
-                f,
-            )
-        },
-        || run_with(right, cut, lright, cut_strip, bounds, parity, (km, k1), f),
+        || run_chunks(left, offset, cleft, lleft, bounds, (k0, km), f),
+        || run_chunks(right, cut, cright, lright, bounds, (km, k1), f),
     );
 }
 
@@ -142,5 +158,27 @@ mod tests {
         let mut seen = seen.into_inner().unwrap();
         seen.sort();
         assert_eq!(seen, vec![(0, 0, 18), (1, 3, 17), (8, 18, 4), (9, 20, 2)]);
+    }
+
+    #[test]
+    fn chunk_carries_lie_over_the_next_chunk() {
+        let bounds = [0u32, 3, 5, 9, 10, 14, 15, 17, 18, 20, 22];
+        let mut data = vec![0u8; 22];
+        let mut carry = vec![0u8; 22];
+        let mut lists = vec![0u8; 10];
+        let seen = Mutex::new(Vec::new());
+        for_chunks(&mut data, &mut carry, &mut lists, &bounds, &|p| {
+            let c = p.carry.len();
+            seen.lock()
+                .unwrap()
+                .push((p.strip, p.offset, p.data.len(), c, p.lists.len()));
+        });
+        let mut seen = seen.into_inner().unwrap();
+        seen.sort();
+        // Jobs start at strips 0, 4, 8 (slots 0, 10, 18); a carry spans the next job's slots.
+        assert_eq!(
+            seen,
+            vec![(0, 0, 10, 8, 4), (4, 10, 8, 4, 4), (8, 18, 4, 0, 2)]
+        );
     }
 }
