@@ -20,12 +20,31 @@ where
     T: Send + Copy,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
 {
+    contact_pass_then(grid, mode, data, interleave, f, |_: &mut [T]| {});
+}
+
+/// [`contact_pass`], then `finish` on every particle once no contact touches it any more (in
+/// the parallel mode while its rows are still in cache, in the same parallel pass). `finish`
+/// must treat particles independently.
+fn contact_pass_then<T, F, G>(
+    grid: &Grid,
+    mode: SolverMode,
+    data: &mut [T],
+    interleave: bool,
+    f: F,
+    finish: G,
+) where
+    T: Send + Copy,
+    F: Fn(&Contact, &mut T, &mut T) + Sync,
+    G: Fn(&mut [T]) + Sync,
+{
     let strips = grid.strip_count();
     match mode {
         SolverMode::LiquidfunOrder => {
             for list in &grid.strip_contacts[..strips] {
                 run_list(list, 0, data, &f);
             }
+            finish(data);
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
@@ -48,9 +67,17 @@ where
                     }
                 }
             };
-            for parity in 0..2 {
-                for_parity(data, &grid.strip_bounds, parity, &job);
-            }
+            for_parity(data, &grid.strip_bounds, 0, &job);
+            // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
+            // done in the first phase and their last contacts (from the row below) are in
+            // this job, so all of them are final when it ends. Only row 0 is in no such job.
+            let last = |s: usize, offset: usize, piece: &mut [T]| {
+                job(s, offset, piece);
+                finish(piece);
+            };
+            for_parity(data, &grid.strip_bounds, 1, &last);
+            let row0 = grid.strip_bounds.get(1).map_or(0, |&b| b as usize);
+            finish(&mut data[..row0]);
         }
     }
 }
@@ -260,26 +287,40 @@ pub(crate) fn solve_damping(
         }
         // Same arithmetic without the unpredictable branch: a separating pair gets f = 0
         // (which can only turn a -0.0 velocity component into +0.0).
-        SolverMode::Parallel => contact_pass(grid, mode, &mut parts.vel, true, |c, va, vb| {
-            let vn = (*vb - *va).dot(c.normal);
-            let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
-            let s = if vn < 0.0 { damping * vn } else { 0.0 };
-            let f = s * c.normal;
-            *va += f;
-            *vb -= f;
-        }),
+        // The velocity limit runs in the same pass, on rows no contact touches any more.
+        SolverMode::Parallel => {
+            let cv2 = k.critical_velocity_sq;
+            let damp = |c: &Contact, va: &mut Vec2, vb: &mut Vec2| {
+                let vn = (*vb - *va).dot(c.normal);
+                let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
+                let s = if vn < 0.0 { damping * vn } else { 0.0 };
+                let f = s * c.normal;
+                *va += f;
+                *vb -= f;
+            };
+            let limit = |vs: &mut [Vec2]| vs.iter_mut().for_each(|v| limit_one(v, cv2));
+            contact_pass_then(grid, mode, &mut parts.vel, true, damp, limit);
+        }
     }
 }
 
-/// `LimitVelocity`: caps speed at one diameter per sub-step.
+/// liquidfun's velocity cap of one particle (`LimitVelocity`).
+#[inline(always)]
+fn limit_one(v: &mut Vec2, cv2: f32) {
+    let v2 = v.dot(*v);
+    if v2 > cv2 {
+        *v *= (cv2 / v2).sqrt();
+    }
+}
+
+/// `LimitVelocity`: caps speed at one diameter per sub-step (the parallel mode does it at the
+/// end of [`solve_damping`]).
 pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+    if mode == SolverMode::Parallel {
+        return;
+    }
     let cv2 = k.critical_velocity_sq;
-    each_particle(mode, &mut parts.vel, &parts.weight, |v, _| {
-        let v2 = v.dot(*v);
-        if v2 > cv2 {
-            *v *= (cv2 / v2).sqrt();
-        }
-    });
+    parts.vel.iter_mut().for_each(|v| limit_one(v, cv2));
 }
 
 /// Symplectic Euler position update.
