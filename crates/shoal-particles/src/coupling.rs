@@ -3,7 +3,7 @@
 
 use crate::bodies::FluidBodies;
 use crate::config::StepConsts;
-use crate::grid::Grid;
+use crate::grid::{keys_in_box, Grid};
 use crate::storage::Particles;
 use glam::Vec2;
 use rayon::prelude::*;
@@ -44,8 +44,8 @@ pub(crate) fn particle_bounds(pos: &[Vec2]) -> Aabb {
 /// Fixtures are searched in parallel if asked, each into its own list of `scratch`; the lists
 /// are joined in fixture order, so the result does not depend on it.
 pub(crate) fn update_body_contacts(
-    parts: &Particles,
-    grid: &Grid,
+    pos: &[Vec2],
+    keys: &[u64],
     bodies: &FluidBodies,
     k: &StepConsts,
     out: &mut Vec<BodyContact>,
@@ -57,7 +57,7 @@ pub(crate) fn update_body_contacts(
     if nf == 0 {
         return;
     }
-    let query = particle_bounds(&parts.pos).expanded(k.diameter);
+    let query = particle_bounds(pos).expanded(k.diameter);
     if scratch.len() < nf {
         scratch.resize_with(nf, Vec::new);
     }
@@ -69,8 +69,8 @@ pub(crate) fn update_body_contacts(
         }
         let body = &bodies.bodies()[fixture.body as usize];
         let aabb = fixture.aabb();
-        grid.for_each_in_box(aabb.lower, aabb.upper, k.inv_diameter, |a| {
-            let ap = parts.pos[a];
+        keys_in_box(keys, aabb.lower, aabb.upper, k.inv_diameter, |a| {
+            let ap = pos[a];
             let pd = fixture.shape.compute_distance(&body.transform, ap);
             if pd.distance < k.diameter {
                 let n = pd.normal;

@@ -195,29 +195,40 @@ impl Grid {
     /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
     /// window of the box `[lower, upper]` (grown by one diameter), in key order. Each row is
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
-    pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, mut f: impl FnMut(usize)) {
-        if self.keys.is_empty() {
-            return;
+    pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, f: impl FnMut(usize)) {
+        keys_in_box(&self.keys, lower, upper, inv_d, f);
+    }
+}
+
+/// [`Grid::for_each_in_box`] over sorted `keys`.
+pub(crate) fn keys_in_box(
+    keys: &[u64],
+    lower: Vec2,
+    upper: Vec2,
+    inv_d: f32,
+    mut f: impl FnMut(usize),
+) {
+    if keys.is_empty() {
+        return;
+    }
+    let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
+    let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
+    let (row_lo, row_hi) = (row_field(ly), row_field(uy));
+    let (x_lo, x_hi) = (x_field(lx) + FIELD_BIAS, x_field(ux) + FIELD_BIAS);
+    let first_row = key_row(keys[0]).max(row_lo);
+    let last_row = key_row(*keys.last().unwrap()).min(row_hi);
+    let mut start = 0usize;
+    for row in first_row..=last_row {
+        let base = ((row + FIELD_BIAS) as u64) << 32;
+        let lo_key = base | (x_lo as u64 & 0xffff_ffff);
+        let hi_key = base | (x_hi as u64 & 0xffff_ffff);
+        start += keys[start..].partition_point(|&k| k < lo_key);
+        let mut i = start;
+        while i < keys.len() && keys[i] <= hi_key {
+            f(i);
+            i += 1;
         }
-        let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
-        let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
-        let (row_lo, row_hi) = (row_field(ly), row_field(uy));
-        let (x_lo, x_hi) = (x_field(lx) + FIELD_BIAS, x_field(ux) + FIELD_BIAS);
-        let first_row = key_row(self.keys[0]).max(row_lo);
-        let last_row = key_row(*self.keys.last().unwrap()).min(row_hi);
-        let mut start = 0usize;
-        for row in first_row..=last_row {
-            let base = ((row + FIELD_BIAS) as u64) << 32;
-            let lo_key = base | (x_lo as u64 & 0xffff_ffff);
-            let hi_key = base | (x_hi as u64 & 0xffff_ffff);
-            start += self.keys[start..].partition_point(|&k| k < lo_key);
-            let mut i = start;
-            while i < self.keys.len() && self.keys[i] <= hi_key {
-                f(i);
-                i += 1;
-            }
-            start = i;
-        }
+        start = i;
     }
 }
 

@@ -45,12 +45,15 @@ impl Grid {
     /// the contact lists are `find_contacts`'s and every weight is summed in the same order,
     /// whatever the thread count: a particle gets its previous row's contacts, then its own
     /// row's (in list order), then, if it opens a job, that carry.
+    ///
+    /// `side(keys)` runs alongside (the body-contact search, which needs only the keys).
     pub fn find_contacts_weighted(
         &mut self,
         pos: &[Vec2],
         inv_d: f32,
         sq_d: f32,
         weight: &mut [f32],
+        side: impl FnOnce(&[u64]) + Send,
     ) {
         let strips = self.strip_count();
         let keys = &self.keys;
@@ -84,7 +87,10 @@ impl Grid {
             }
         };
         let (carry, lists) = (&mut self.weight_carry, &mut self.strip_contacts);
-        crate::strips::for_chunks(weight, carry, lists, bounds, &job);
+        rayon::join(
+            || crate::strips::for_chunks(weight, carry, lists, bounds, &job),
+            || side(keys),
+        );
         let mut s = crate::strips::CHUNK;
         while s < strips {
             let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);

@@ -46,9 +46,9 @@ pub struct ParticleSystem {
 pub struct StageTimes {
     /// Key computation, sort and renumbering.
     pub sort: f64,
-    /// Particle contact search.
+    /// Particle and particle–body contact searches (they run side by side).
     pub contacts: f64,
-    /// Particle–body contacts.
+    /// Kept for compatibility: the body-contact search is counted in `contacts`.
     pub body_contacts: f64,
     /// Weights.
     pub weight: f64,
@@ -367,26 +367,22 @@ impl ParticleSystem {
             }
             let t_sort = clock.lap();
             self.grid.build_strips();
+            let (pos, w) = (&self.parts.pos, &mut self.parts.weight);
+            let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
+            let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
+            let mut body_search = |keys: &[u64]| {
+                update_body_contacts(pos, keys, bodies, &k, out, lists, parallel);
+            };
             if parallel {
-                // Weights are summed as each row's contacts are found; body weights come after.
-                let (pos, w) = (&self.parts.pos, &mut self.parts.weight);
-                let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
-                self.grid.find_contacts_weighted(pos, inv_d, sq_d, w);
+                // Weights are summed as each row's contacts are found, while the body contacts
+                // are searched alongside; body weights come after.
+                self.grid
+                    .find_contacts_weighted(pos, inv_d, sq_d, w, body_search);
             } else {
-                let pos = &self.parts.pos;
-                let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
                 self.grid.find_contacts(pos, inv_d, sq_d, false);
+                body_search(&self.grid.keys);
             }
             let t_contacts = clock.lap();
-            update_body_contacts(
-                &self.parts,
-                &self.grid,
-                bodies,
-                &k,
-                &mut self.body_contacts,
-                &mut self.body_contact_lists,
-                parallel,
-            );
             let t_body = clock.lap();
             if parallel {
                 stages::add_body_weights(&mut self.parts, &self.body_contacts);
