@@ -229,9 +229,13 @@ pub(crate) fn solve_pressure(
     mode: SolverMode,
 ) {
     let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
-    each_particle(mode, &mut parts.pressure, &parts.weight, |h, &w| {
-        *h = b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p);
-    });
+    let pressure_of = |w: f32| b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p);
+    if mode == SolverMode::Parallel {
+        return solve_pressure_chunked(parts, grid, bcs, bodies, k, pressure_of);
+    }
+    for (h, &w) in parts.pressure.iter_mut().zip(&parts.weight) {
+        *h = pressure_of(w);
+    }
     let vpp = k.velocity_per_pressure;
     for bc in bcs {
         let a = bc.particle as usize;
@@ -247,6 +251,102 @@ pub(crate) fn solve_pressure(
         *va -= f;
         *vb += f;
     });
+}
+
+/// The fast mode's `SolvePressure`. A pair's impulse depends on pressures only, never on the
+/// velocities, so all rows run at once in fixed `strips::CHUNK`-row jobs (see
+/// `for_chunks`): impulses into the next job's first row go to a carry added afterwards,
+/// which fixes every velocity's summation order whatever the thread count.
+fn solve_pressure_chunked(
+    parts: &mut Particles,
+    grid: &Grid,
+    bcs: &[BodyContact],
+    bodies: &mut [FluidBody],
+    k: &StepConsts,
+    pressure_of: impl Fn(f32) -> f32 + Sync,
+) {
+    let (ppw, vpp) = (k.pressure_per_weight, k.velocity_per_pressure);
+    let w = &parts.weight;
+    each_particle(SolverMode::Parallel, &mut parts.pressure, w, |h, &x| {
+        *h = pressure_of(x)
+    });
+    let h = &parts.pressure;
+    for bc in bcs {
+        let a = bc.particle as usize;
+        let p = parts.pos[a];
+        let h = h[a] + ppw * bc.weight;
+        let f = vpp * bc.weight * bc.mass * h * bc.normal;
+        parts.vel[a] -= k.particle_inv_mass * f;
+        bodies[bc.body as usize].apply_linear_impulse(f, p);
+    }
+    let bounds = &grid.strip_bounds;
+    let strips = grid.strip_count();
+    let lists = &grid.strip_contacts;
+    let carry = &mut parts.scratch_vec2;
+    carry.resize(w.len(), Vec2::ZERO);
+    let job = |piece: crate::strips::ChunkPiece<'_, Vec2, ()>| {
+        let (v, carry, off) = (piece.data, piece.carry, piece.offset);
+        let end = off + v.len();
+        let last = piece.lists.len() - 1;
+        for j in 0..piece.lists.len() {
+            let s = piece.strip + j;
+            let list = &lists[s][..];
+            let push =
+                |c: &Contact| vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
+            if j == last && !carry.is_empty() {
+                let next = (bounds[(s + 2).min(strips)] as usize) - end;
+                carry[..next].fill(Vec2::ZERO);
+                run_split(list, off, v, |c, va, v| {
+                    let f = push(c);
+                    *va -= f;
+                    let b = c.b as usize;
+                    if b < end {
+                        v[b - off] += f;
+                    } else {
+                        carry[b - end] += f;
+                    }
+                });
+            } else {
+                run_split(list, off, v, |c, va, v| {
+                    let f = push(c);
+                    *va -= f;
+                    v[c.b as usize - off] += f;
+                });
+            }
+        }
+    };
+    // Unit entries: the jobs only need to know their rows (a `Vec<()>` never allocates).
+    let mut rows = vec![(); strips];
+    let vel = &mut parts.vel;
+    crate::strips::for_chunks(vel, carry, &mut rows, bounds, &job);
+    let mut s = crate::strips::CHUNK;
+    while s < strips {
+        let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);
+        for (v, c) in vel[lo..hi].iter_mut().zip(&carry[lo..hi]) {
+            *v += *c;
+        }
+        s += crate::strips::CHUNK;
+    }
+}
+
+/// [`run_list`] where `f(contact, &mut data[a], data)` updates the `b` side itself.
+#[inline(always)]
+fn run_split<T: Copy>(
+    list: &[Contact],
+    offset: usize,
+    data: &mut [T],
+    mut f: impl FnMut(&Contact, &mut T, &mut [T]),
+) {
+    let mut i = 0;
+    while i < list.len() {
+        let a = list[i].a;
+        let mut va = data[a as usize - offset];
+        while i < list.len() && list[i].a == a {
+            f(&list[i], &mut va, data);
+            i += 1;
+        }
+        data[a as usize - offset] = va;
+    }
 }
 
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the

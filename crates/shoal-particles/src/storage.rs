@@ -46,7 +46,8 @@ pub(crate) struct Particles {
     handle_slot: Vec<u32>,
     handle_generation: Vec<u32>,
     free_handles: Vec<u32>,
-    scratch_vec2: Vec<Vec2>,
+    /// Scratch of `permute`; between steps also the pressure stage's carry.
+    pub(crate) scratch_vec2: Vec<Vec2>,
     scratch_u32: Vec<u32>,
 }
 
