@@ -82,6 +82,9 @@ pub(crate) struct Grid {
     /// Longest strip list seen so far; every list is kept at least this long (plus a margin),
     /// so rows trading places between strips do not make lists grow in steady state.
     pub(crate) high_water: usize,
+    /// Weight contributions into the first row of each parallel job (by slot; see
+    /// `find_contacts_weighted`).
+    pub(crate) weight_carry: Vec<f32>,
 }
 
 impl Grid {
@@ -104,6 +107,16 @@ impl Grid {
         if zombie.iter().any(|&z| z) {
             self.order
                 .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
+        } else if parallel && !liquidfun_ties {
+            // Keys and the chunk sorts in one parallel pass (one worker wake-up).
+            self.order.resize(pos.len(), (0, 0));
+            let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
+            if !(chunks_ok && nearly_sorted_insertion(&mut self.order)) {
+                // (key, old slot) pairs are unique, so every sort gives the same order.
+                self.order.par_sort_unstable();
+            }
+            self.extract_order(true);
+            return;
         } else if parallel {
             self.order.par_extend(pos.par_iter().enumerate().map(key));
         } else {
@@ -123,10 +136,26 @@ impl Grid {
                 self.order.sort_unstable();
             }
         }
-        self.perm.clear();
-        self.perm.extend(self.order.iter().map(|&(_, i)| i));
-        self.keys.clear();
-        self.keys.extend(self.order.iter().map(|&(k, _)| k));
+        self.extract_order(parallel);
+    }
+
+    /// Splits the sorted pairs into `perm` and `keys` (side by side if `parallel`).
+    fn extract_order(&mut self, parallel: bool) {
+        let (order, perm, keys) = (&self.order, &mut self.perm, &mut self.keys);
+        let mut perms = || {
+            perm.clear();
+            perm.extend(order.iter().map(|&(_, i)| i));
+        };
+        let mut keys = || {
+            keys.clear();
+            keys.extend(order.iter().map(|&(k, _)| k));
+        };
+        if parallel {
+            rayon::join(perms, keys);
+        } else {
+            perms();
+            keys();
+        }
     }
 
     /// Cuts the sorted slots into strips, one per non-empty row.
@@ -166,29 +195,40 @@ impl Grid {
     /// Calls `f(slot)` for particles whose key lies in liquidfun's `InsideBoundsEnumerator`
     /// window of the box `[lower, upper]` (grown by one diameter), in key order. Each row is
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
-    pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, mut f: impl FnMut(usize)) {
-        if self.keys.is_empty() {
-            return;
+    pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, f: impl FnMut(usize)) {
+        keys_in_box(&self.keys, lower, upper, inv_d, f);
+    }
+}
+
+/// [`Grid::for_each_in_box`] over sorted `keys`.
+pub(crate) fn keys_in_box(
+    keys: &[u64],
+    lower: Vec2,
+    upper: Vec2,
+    inv_d: f32,
+    mut f: impl FnMut(usize),
+) {
+    if keys.is_empty() {
+        return;
+    }
+    let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
+    let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
+    let (row_lo, row_hi) = (row_field(ly), row_field(uy));
+    let (x_lo, x_hi) = (x_field(lx) + FIELD_BIAS, x_field(ux) + FIELD_BIAS);
+    let first_row = key_row(keys[0]).max(row_lo);
+    let last_row = key_row(*keys.last().unwrap()).min(row_hi);
+    let mut start = 0usize;
+    for row in first_row..=last_row {
+        let base = ((row + FIELD_BIAS) as u64) << 32;
+        let lo_key = base | (x_lo as u64 & 0xffff_ffff);
+        let hi_key = base | (x_hi as u64 & 0xffff_ffff);
+        start += keys[start..].partition_point(|&k| k < lo_key);
+        let mut i = start;
+        while i < keys.len() && keys[i] <= hi_key {
+            f(i);
+            i += 1;
         }
-        let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
-        let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
-        let (row_lo, row_hi) = (row_field(ly), row_field(uy));
-        let (x_lo, x_hi) = (x_field(lx) + FIELD_BIAS, x_field(ux) + FIELD_BIAS);
-        let first_row = key_row(self.keys[0]).max(row_lo);
-        let last_row = key_row(*self.keys.last().unwrap()).min(row_hi);
-        let mut start = 0usize;
-        for row in first_row..=last_row {
-            let base = ((row + FIELD_BIAS) as u64) << 32;
-            let lo_key = base | (x_lo as u64 & 0xffff_ffff);
-            let hi_key = base | (x_hi as u64 & 0xffff_ffff);
-            start += self.keys[start..].partition_point(|&k| k < lo_key);
-            let mut i = start;
-            while i < self.keys.len() && self.keys[i] <= hi_key {
-                f(i);
-                i += 1;
-            }
-            start = i;
-        }
+        start = i;
     }
 }
 
@@ -204,6 +244,26 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
         .map(nearly_sorted_insertion)
         .reduce(|| true, |a, b| a && b);
     chunks_ok && nearly_sorted_insertion(v)
+}
+
+/// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
+/// chunks of it, in parallel; false if some chunk gave up.
+fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
+    const CHUNK: usize = 4096;
+    order
+        .par_chunks_mut(CHUNK)
+        .zip(pos.par_chunks(CHUNK))
+        .enumerate()
+        .map(|(c, (o, p))| {
+            for (j, (slot, q)) in o.iter_mut().zip(p).enumerate() {
+                *slot = (
+                    key_of_scaled(inv_d * q.x, inv_d * q.y),
+                    (c * CHUNK + j) as u32,
+                );
+            }
+            nearly_sorted_insertion(o)
+        })
+        .reduce(|| true, |a, b| a && b)
 }
 
 /// Insertion sort for input that is already almost in order (the previous step's order, with
