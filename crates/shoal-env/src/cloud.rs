@@ -373,24 +373,43 @@ impl ParticleCloud {
     }
 }
 
+/// The side of a square of water around the swimmer: `side` if given, else the swimmer's
+/// length plus `reach_body_lengths` body lengths on each side (where its influence on the water
+/// has faded, SPEC.md §2).
+pub(crate) fn side_around_swimmer(
+    world: &World,
+    swimmer: &Swimmer,
+    side: Option<f32>,
+    reach_body_lengths: f32,
+    field: &'static str,
+) -> EnvResult<f32> {
+    let length = swimmer_length(world, swimmer);
+    let side = side.unwrap_or(length * (1.0 + 2.0 * reach_body_lengths));
+    if side.is_finite() && side > 0.0 {
+        Ok(side)
+    } else {
+        Err(invalid(
+            field,
+            side,
+            "sized from the swimmer, came out non-positive",
+        ))
+    }
+}
+
 impl Environment for ParticleCloud {
     fn name(&self) -> &'static str {
         "cloud"
     }
 
     fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
-        let length = swimmer_length(world, swimmer);
         let d = &self.def;
-        self.side = d
-            .side
-            .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
-        if !(self.side.is_finite() && self.side > 0.0) {
-            return Err(invalid(
-                "ParticleCloudDef.side",
-                self.side,
-                "sized from the swimmer, came out non-positive",
-            ));
-        }
+        self.side = side_around_swimmer(
+            world,
+            swimmer,
+            d.side,
+            d.reach_body_lengths,
+            "ParticleCloudDef.side",
+        )?;
         self.center = swimmer.pose(world).center;
         let created = self.side * d.creation_area_ratio.sqrt();
         let shape = Shape::Polygon(PolygonShape::new_box(0.5 * created, 0.5 * created)?);

@@ -21,7 +21,7 @@
 //! trailing face stay inside it and are pushed by pressure and body contacts, as at a static
 //! wall; those a longer move overruns are wrapped, never jumped.
 
-use crate::cloud::swimmer_length;
+use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
 use crate::swimmer::Swimmer;
@@ -224,18 +224,14 @@ impl Environment for MobileTank {
     }
 
     fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
-        let length = swimmer_length(world, swimmer);
         let d = &self.def;
-        self.side = d
-            .side
-            .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
-        if !(self.side.is_finite() && self.side > 0.0) {
-            return Err(invalid(
-                "MobileTankDef.side",
-                self.side,
-                "sized from the swimmer, came out non-positive",
-            ));
-        }
+        self.side = side_around_swimmer(
+            world,
+            swimmer,
+            d.side,
+            d.reach_body_lengths,
+            "MobileTankDef.side",
+        )?;
         self.center = swimmer.pose(world).center;
         self.walls = Some(build_walls(
             world,
