@@ -3,7 +3,7 @@
 //! NaN inside the solver.
 
 use super::World;
-use crate::body::BodyType;
+use crate::body::{Body, BodyType};
 use crate::error::{check_finite, check_finite_vec, RigidResult};
 use crate::fixture::Filter;
 use crate::handle::{BodyHandle, FixtureHandle};
@@ -11,6 +11,20 @@ use crate::math::{cross, Transform};
 use glam::Vec2;
 
 impl World {
+    /// Box2D's rule for forces and impulses: they act only on dynamic bodies, wake a sleeping
+    /// one if `wake`, and are dropped by a body that stays asleep. `None` when the call has no
+    /// effect.
+    fn awake_dynamic_body(&mut self, h: BodyHandle, wake: bool) -> RigidResult<Option<&mut Body>> {
+        let b = self.body_mut(h)?;
+        if b.body_type != BodyType::Dynamic {
+            return Ok(None);
+        }
+        if wake {
+            b.wake();
+        }
+        Ok(if b.awake { Some(b) } else { None })
+    }
+
     /// Teleports a body (Box2D's `SetTransform`): sets the origin position (m) and angle
     /// (rad), and the previous transform too, so particle sweeps do not see a jump. Does not
     /// wake the body; looks for new contacts at once, as Box2D 2.3 does.
@@ -77,14 +91,7 @@ impl World {
     ) -> RigidResult<()> {
         check_finite_vec("apply_force.force", force)?;
         check_finite_vec("apply_force.point", point)?;
-        let b = self.body_mut(h)?;
-        if b.body_type != BodyType::Dynamic {
-            return Ok(());
-        }
-        if wake {
-            b.wake();
-        }
-        if b.awake {
+        if let Some(b) = self.awake_dynamic_body(h, wake)? {
             b.force += force;
             b.torque += cross(point - b.sweep.c, force);
         }
@@ -99,14 +106,7 @@ impl World {
         wake: bool,
     ) -> RigidResult<()> {
         check_finite_vec("apply_force_to_center.force", force)?;
-        let b = self.body_mut(h)?;
-        if b.body_type != BodyType::Dynamic {
-            return Ok(());
-        }
-        if wake {
-            b.wake();
-        }
-        if b.awake {
+        if let Some(b) = self.awake_dynamic_body(h, wake)? {
             b.force += force;
         }
         Ok(())
@@ -115,14 +115,7 @@ impl World {
     /// Adds a torque (N m) for the next step.
     pub fn apply_torque(&mut self, h: BodyHandle, torque: f32, wake: bool) -> RigidResult<()> {
         check_finite("apply_torque.torque", torque)?;
-        let b = self.body_mut(h)?;
-        if b.body_type != BodyType::Dynamic {
-            return Ok(());
-        }
-        if wake {
-            b.wake();
-        }
-        if b.awake {
+        if let Some(b) = self.awake_dynamic_body(h, wake)? {
             b.torque += torque;
         }
         Ok(())
@@ -138,14 +131,7 @@ impl World {
     ) -> RigidResult<()> {
         check_finite_vec("apply_linear_impulse.impulse", impulse)?;
         check_finite_vec("apply_linear_impulse.point", point)?;
-        let b = self.body_mut(h)?;
-        if b.body_type != BodyType::Dynamic {
-            return Ok(());
-        }
-        if wake {
-            b.wake();
-        }
-        if b.awake {
+        if let Some(b) = self.awake_dynamic_body(h, wake)? {
             b.linear_velocity += b.inv_mass * impulse;
             b.angular_velocity += b.inv_inertia * cross(point - b.sweep.c, impulse);
         }
@@ -160,14 +146,7 @@ impl World {
         wake: bool,
     ) -> RigidResult<()> {
         check_finite("apply_angular_impulse.impulse", impulse)?;
-        let b = self.body_mut(h)?;
-        if b.body_type != BodyType::Dynamic {
-            return Ok(());
-        }
-        if wake {
-            b.wake();
-        }
-        if b.awake {
+        if let Some(b) = self.awake_dynamic_body(h, wake)? {
             b.angular_velocity += b.inv_inertia * impulse;
         }
         Ok(())
