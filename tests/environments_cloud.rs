@@ -53,9 +53,9 @@ fn cloud_count_stays_in_band_and_centroid_follows_swimmer_a() {
         Box::new(cloud),
     );
     let start = s.sample().particles;
-    // The triangle is about 2.1 m across: 8.4 m side, created over 11.8 m, two groups of
-    // (11.8 / 0.1875)^2: about 7900 particles.
-    assert!((7000..9000).contains(&start), "start count {start}");
+    // The triangle is about 2.1 m across: 3.5 m side, created over 4.95 m, two groups of
+    // (4.95 / 0.1875)^2 less the swimmer's volume: about 1430 particles.
+    assert!((1300..1600).contains(&start), "start count {start}");
     for step in 1..=2000 {
         s.step().unwrap();
         if step % 100 == 0 {
@@ -68,7 +68,7 @@ fn cloud_count_stays_in_band_and_centroid_follows_swimmer_a() {
             );
             let fluid = s.environment.fluid().unwrap();
             let offset = centroid(fluid) - s.pose().center;
-            // 0.5 m is 6 % of the side; measured offsets stay under 0.1 m. A cloud left
+            // 0.5 m is a seventh of the side; measured offsets stay under 0.1 m. A cloud left
             // behind by the swimmer would fail it within a second at 0.5 m/s.
             assert!(
                 offset.length() < 0.5,

@@ -19,10 +19,15 @@ use shoal_rigid::{PolygonShape, Shape, World};
 #[serde(default, deny_unknown_fields)]
 pub struct ParticleCloudDef {
     /// Side of the confining square, m. `None` sizes it from the swimmer: its length plus
-    /// `reach_body_lengths` body lengths on each side (8 m for the 2 m triangle).
+    /// `reach_body_lengths` body lengths on each side (3.5 m for the 2.1 m triangle).
     pub side: Option<f32>,
-    /// How far the swimmer's influence on the water reaches beyond its faces, body lengths
-    /// (1.5: it falls to almost nil there, SPEC.md §2).
+    /// Margin of the confining square beyond the swimmer on each side, body lengths (0.33).
+    /// The weakly held water, created over `creation_area_ratio` times the square, spreads
+    /// past it: with the triangle its edge settles about 3.3 m from the centre, 1.35 body
+    /// lengths beyond the faces, near the 1.5 at which the swimmer's influence on the water
+    /// falls to almost nil (SPEC.md §2). It holds about 1,430 particles, a sixteenth of the
+    /// 20 m tank's, matching the paper's 16.5-fold speed-up; Swimmer B's chemotaxis is
+    /// measured at this and larger sizes in docs/accuracy.md.
     pub reach_body_lengths: f32,
     /// Area the water is created over, as a multiple of the confining square's area (2: the
     /// paper confines the cloud to about half the area it is created in, to raise pressure).
@@ -80,7 +85,7 @@ impl Default for ParticleCloudDef {
     fn default() -> Self {
         ParticleCloudDef {
             side: None,
-            reach_body_lengths: 1.5,
+            reach_body_lengths: 0.33,
             creation_area_ratio: 2.0,
             groups: 2,
             restoring_stiffness: 1000.0,
@@ -230,8 +235,8 @@ impl VelocityAverage {
 ///     StepSettings::default(),
 /// )
 /// .unwrap();
-/// // Sized from the 2 m triangle: an 8.4 m square, water created over twice its area.
-/// assert!(sim.sample().particles > 7000);
+/// // Sized from the 2 m triangle: a 3.5 m square, water created over twice its area.
+/// assert!((1300..1600).contains(&sim.sample().particles));
 /// ```
 pub struct ParticleCloud {
     /// Its definition.

@@ -44,6 +44,17 @@ pub fn run_recorded(
     sim: &mut Simulation,
     steps: u64,
     recorder: &mut Recorder,
+    observe: impl FnMut(u64, &Simulation) + Send,
+) -> EnvResult<RunSummary> {
+    // The whole run on one of rayon's workers: the fluid's parallel regions then never hand
+    // work across threads just to start (see `ParticleSystem::step`).
+    rayon::scope(|_| run_in_pool(sim, steps, recorder, observe))
+}
+
+fn run_in_pool(
+    sim: &mut Simulation,
+    steps: u64,
+    recorder: &mut Recorder,
     mut observe: impl FnMut(u64, &Simulation),
 ) -> EnvResult<RunSummary> {
     let clock = std::time::Instant::now();

@@ -124,6 +124,15 @@ impl Simulation {
     /// against the bodies as they stand, its impulses going into body velocities; the rigid
     /// solve.
     pub fn step(&mut self) -> EnvResult<()> {
+        if rayon::current_thread_index().is_none() {
+            // One entry into rayon's pool per step instead of one per parallel region of the
+            // fluid (see `ParticleSystem::step`); `run` enters once for all its steps.
+            return rayon::scope(|_| self.step_in_pool());
+        }
+        self.step_in_pool()
+    }
+
+    fn step_in_pool(&mut self) -> EnvResult<()> {
         let s = self.settings;
         let t = self.time() as f32;
         self.swimmer
@@ -145,10 +154,12 @@ impl Simulation {
 
     /// Runs `steps` steps.
     pub fn run(&mut self, steps: u64) -> EnvResult<()> {
-        for _ in 0..steps {
-            self.step()?;
-        }
-        Ok(())
+        rayon::scope(|_| {
+            for _ in 0..steps {
+                self.step_in_pool()?;
+            }
+            Ok(())
+        })
     }
 
     fn check_stable(&self) -> EnvResult<()> {

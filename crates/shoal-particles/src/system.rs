@@ -351,6 +351,17 @@ impl ParticleSystem {
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
     /// in `bodies` receive the particles' impulses; write them back to the rigid world after.
     pub fn step(&mut self, dt: f32, bodies: &mut FluidBodies) -> ParticleResult<()> {
+        if rayon::current_thread_index().is_none() {
+            // From outside rayon's pool every parallel region of the step would hand its work
+            // to a pool thread and sleep until woken (on one thread, half a small cloud's step
+            // was spent in those context switches); entering the pool once per step runs the
+            // regions on a worker, which joins them without sleeping.
+            return rayon::scope(|_| self.solve(dt, bodies));
+        }
+        self.solve(dt, bodies)
+    }
+
+    fn solve(&mut self, dt: f32, bodies: &mut FluidBodies) -> ParticleResult<()> {
         let k = StepConsts::new(&self.def, dt)?;
         if self.parts.len() == 0 {
             return Ok(());
