@@ -47,6 +47,7 @@ enum Env {
     Tank,
     Cloud,
     Mobile,
+    Drag,
     None,
 }
 
@@ -91,6 +92,9 @@ struct Args {
     /// Cloud / mobile tank side, m (default: sized from the swimmer); tank side (default 20).
     #[arg(long)]
     side: Option<f32>,
+    /// Jet swimmer's motor torque limit, N m (default: the def's).
+    #[arg(long)]
+    torque: Option<f32>,
     /// Seed of the cloud's RNG.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -153,7 +157,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }),
         },
         Kind::JetBoth | Kind::JetRight => SwimmerSpec::Jet {
-            body: JetSwimmerDef::default(),
+            body: JetSwimmerDef {
+                max_motor_torque: args
+                    .torque
+                    .unwrap_or(JetSwimmerDef::default().max_motor_torque),
+                ..JetSwimmerDef::default()
+            },
             controller: JetController {
                 stroke: if matches!(args.swimmer, Kind::JetBoth) {
                     JetStroke::Both
@@ -196,6 +205,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .unwrap_or(MobileTankDef::default().follow_time_constant),
             ..MobileTankDef::default()
         })?),
+        Env::Drag => Box::new(shoal::env::DragEnvironment::new(Default::default())),
         Env::None => Box::new(NoFluid),
     };
     let settings = StepSettings::default();
@@ -211,12 +221,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut clock_start = clock;
     println!("particles at start: {}", sim.sample().particles);
     let (mut allocs, mut counted) = (0usize, 0u64);
+    let mut opening_range = [(f32::MAX, f32::MIN); 2];
     for i in 1..=steps {
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         sim.step()?;
         if i > steps / 2 {
             allocs += ALLOCATIONS.load(Ordering::Relaxed) - before;
             counted += 1;
+        }
+        if i > start_step {
+            if let shoal::env::Swimmer::Jet { swimmer, .. } = &sim.swimmer {
+                let o = swimmer.chamber_openings(&sim.world);
+                for k in 0..2 {
+                    opening_range[k].0 = opening_range[k].0.min(o[k]);
+                    opening_range[k].1 = opening_range[k].1.max(o[k]);
+                }
+            }
         }
         let pose = sim.pose();
         heading += wrap_angle(pose.heading - last);
@@ -233,6 +253,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let vbar = sim.environment.fluid().map_or(Vec2::ZERO, |f| {
                 f.velocities().iter().copied().sum::<Vec2>() / f.len().max(1) as f32
             });
+            let vmax = sim.environment.fluid().map_or(0.0, |f| {
+                f.velocities()
+                    .iter()
+                    .map(|v| v.length())
+                    .fold(0.0, f32::max)
+            });
+            println!("t {:5.2} s  fastest particle {vmax:.1} m/s", sim.time());
             println!(
                 "t {:5.2} s  water v ({:5.2}, {:5.2})  centre ({:7.3}, {:7.3})  heading {:7.3}  n {:5}  box x [{:6.1}, {:6.1}] y [{:6.1}, {:6.1}]  mean offset ({:5.2}, {:5.2})  r50/90/99 {:.2} {:.2} {:.2}",
                 sim.time(), vbar.x, vbar.y, pose.center.x, pose.center.y, heading, sim.sample().particles,
@@ -241,6 +268,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!("allocations in the last {counted} steps: {allocs}");
+    if opening_range[0].0 <= opening_range[0].1 {
+        println!(
+            "chamber openings above rest after the start, rad: left [{:.3}, {:.3}], right [{:.3}, {:.3}]",
+            opening_range[0].0, opening_range[0].1, opening_range[1].0, opening_range[1].1
+        );
+    }
     let active = (steps.saturating_sub(start_step)) as f64 * settings.dt as f64;
     let pose = sim.pose();
     let d = pose.center - p0;

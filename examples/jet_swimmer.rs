@@ -25,11 +25,21 @@ struct Args {
     /// Tank side, m.
     #[arg(long, default_value_t = 20.0)]
     side: f32,
+    /// Run only the runs whose name contains this (e.g. `drag`, `tank`).
+    #[arg(long)]
+    only: Option<String>,
+    /// Chamber motors' torque limit, N m [default: JetSwimmerDef's].
+    #[arg(long)]
+    torque: Option<f32>,
 }
 
-fn jet(stroke: JetStroke, shape: StrokeShape) -> SwimmerSpec {
+fn jet(stroke: JetStroke, shape: StrokeShape, torque: Option<f32>) -> SwimmerSpec {
+    let default = JetSwimmerDef::default();
     SwimmerSpec::Jet {
-        body: JetSwimmerDef::default(),
+        body: JetSwimmerDef {
+            max_motor_torque: torque.unwrap_or(default.max_motor_torque),
+            ..default
+        },
         controller: JetController {
             stroke,
             shape,
@@ -47,7 +57,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fast_close = StrokeShape::Asymmetric {
         contraction_fraction: 0.25,
     };
-    let runs = vec![
+    let jet = |stroke, shape| jet(stroke, shape, args.torque);
+    let mut runs = vec![
         ("straight_tank", jet(JetStroke::Both, sine), tank),
         ("right_chamber_tank", jet(JetStroke::RightOnly, sine), tank),
         ("left_chamber_tank", jet(JetStroke::LeftOnly, sine), tank),
@@ -63,6 +74,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             EnvChoice::Drag,
         ),
     ];
+    if let Some(only) = &args.only {
+        runs.retain(|(name, _, _)| name.contains(only.as_str()));
+    }
     run_gait_table(runs, args.duration, &args.out)?;
     Ok(())
 }

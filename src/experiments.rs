@@ -5,8 +5,9 @@ use glam::Vec2;
 use rayon::prelude::*;
 use shoal_env::TriangleControl;
 use shoal_env::{
-    run_recorded, DragDef, DragEnvironment, EnvResult, Environment, NoFluid, Recorder, RunSummary,
-    Simulation, StepSettings, SwimmerSpec, Tank, TankDef,
+    run_recorded, DragDef, DragEnvironment, EnvResult, Environment, MobileTank, MobileTankDef,
+    NoFluid, ParticleCloud, ParticleCloudDef, Recorder, RunSummary, Simulation, StepSettings,
+    SwimmerSpec, Tank, TankDef,
 };
 use shoal_swimmers::triangle::TriangleSwimmerDef;
 use shoal_swimmers::{Pacemaker, SideDrive, StrokeShape};
@@ -45,6 +46,10 @@ pub enum EnvChoice {
     Drag,
     /// No fluid.
     NoFluid,
+    /// The particle cloud at its defaults.
+    Cloud,
+    /// The mobile tank at its defaults.
+    MobileTank,
 }
 
 impl EnvChoice {
@@ -57,6 +62,8 @@ impl EnvChoice {
             })?),
             EnvChoice::Drag => Box::new(DragEnvironment::new(DragDef::default())),
             EnvChoice::NoFluid => Box::new(NoFluid),
+            EnvChoice::Cloud => Box::new(ParticleCloud::new(ParticleCloudDef::default())?),
+            EnvChoice::MobileTank => Box::new(MobileTank::new(MobileTankDef::default())?),
         })
     }
 
@@ -66,6 +73,8 @@ impl EnvChoice {
             EnvChoice::Tank(side) => format!("tank {side} m"),
             EnvChoice::Drag => "drag".into(),
             EnvChoice::NoFluid => "no fluid".into(),
+            EnvChoice::Cloud => "cloud".into(),
+            EnvChoice::MobileTank => "mobile tank".into(),
         }
     }
 }

@@ -10,3 +10,4 @@ pub use shoal_swimmers as swimmers;
 
 pub mod experiments;
 pub mod frames;
+pub mod sets;

@@ -40,6 +40,9 @@ pub enum RunnerError {
         /// What differs.
         reason: String,
     },
+    /// A plot could not be drawn or saved.
+    #[error(transparent)]
+    Render(#[from] shoal_render::RenderError),
     /// The worker pool could not be created.
     #[error("thread pool: {0}")]
     Pool(#[from] rayon::ThreadPoolBuildError),

@@ -1,0 +1,263 @@
+//! The paper's 40-run experiments (its Figures 10–13): sets of runs of scenario files, their
+//! outcome tables, endpoint comparisons and trajectory plots. The examples `cloud_swimmers`,
+//! `tank_vs_cloud` and `jet_environments` are thin wrappers over this module; every set is run
+//! by [`run_set`], so an interrupted experiment resumes and keeps its finished runs.
+
+use crate::runner::{run_set, RunRecord, RunnerError, RunnerResult, SetOptions, SetSummary};
+use glam::Vec2;
+use shoal_env::Scenario;
+use shoal_render::figures::{Run, TrajectoryFigure};
+use shoal_render::save_png;
+use std::path::{Path, PathBuf};
+
+/// Distance from the source within which a swimmer has "reached" it, m (the paper's figures
+/// show the swimmers halting or circling within about this of the source).
+pub const REACH_RADIUS: f32 = 1.5;
+
+/// Overrides shared by the experiment examples (the `shoal run` flags).
+#[derive(Clone, Debug, clap::Args)]
+pub struct SetArgs {
+    /// Output folder; each set goes to a sub-folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run the first N of the scenario's starts only.
+    #[arg(long)]
+    pub runs: Option<usize>,
+    /// Simulated seconds per run, replacing the scenario's.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Seed of the random starts, replacing the scenario's (the paper's 40 starts are seed 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (one run per task; results do not depend on it). Default: all cores.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Folder of the scenario files.
+    #[arg(long, default_value = "scenarios")]
+    pub scenarios: PathBuf,
+}
+
+impl SetArgs {
+    /// The output folder, `default` unless given.
+    pub fn out_or(&self, default: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| PathBuf::from(default))
+    }
+
+    /// Loads `scenarios/<name>.ron` with the overrides applied.
+    pub fn scenario(&self, name: &str) -> RunnerResult<Scenario> {
+        let mut s = Scenario::load(self.scenarios.join(format!("{name}.ron")))?;
+        if let Some(seed) = self.seed {
+            s.seed = seed;
+        }
+        if let Some(d) = self.duration {
+            s.duration = d;
+        }
+        if let Some(n) = self.runs {
+            s = s.with_runs(n)?;
+        }
+        Ok(s)
+    }
+
+    /// Runs (or resumes) `scenario` into `dir` with a progress bar, returning its summary.
+    pub fn run(&self, scenario: &Scenario, dir: &Path) -> RunnerResult<SetSummary> {
+        let threads = self.threads.unwrap_or_else(rayon::current_num_threads);
+        eprintln!(
+            "{}: {} runs of {} s -> {}",
+            scenario.description,
+            scenario.run_count(),
+            scenario.duration,
+            dir.display()
+        );
+        let report = run_set(
+            scenario,
+            dir,
+            SetOptions {
+                threads,
+                progress: true,
+            },
+        )?;
+        let summary = report.summary.ok_or_else(|| RunnerError::Mismatch {
+            dir: dir.display().to_string(),
+            reason: "no summary was written".into(),
+        })?;
+        if !summary.unfinished.is_empty() {
+            eprintln!(
+                "warning: {} run(s) did not finish: {:?}",
+                summary.unfinished.len(),
+                summary.unfinished
+            );
+        }
+        Ok(summary)
+    }
+}
+
+/// What a set of chemotaxis runs did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// Finished runs.
+    pub runs: usize,
+    /// Runs that came within [`REACH_RADIUS`] of the source at some point.
+    pub reached: usize,
+    /// Runs that ended within [`REACH_RADIUS`] of the source.
+    pub ended_within: usize,
+    /// Runs that ended farther from the source than they started.
+    pub ended_farther: usize,
+    /// Median distance to the source at the start, m.
+    pub median_initial: f32,
+    /// Median distance to the source at the end, m.
+    pub median_final: f32,
+    /// Largest distance to the source at the end, m.
+    pub max_final: f32,
+    /// Median wall time per simulated second, s (runs shared the cores with each other).
+    pub median_wall_per_simulated_s: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The outcome of `summary`'s finished runs.
+pub fn outcome(summary: &SetSummary) -> Outcome {
+    let s: Vec<_> = summary.runs.iter().map(|r| r.summary).collect();
+    let col = |f: &dyn Fn(&shoal_env::run::RunSummary) -> f64| s.iter().map(f).collect::<Vec<_>>();
+    Outcome {
+        runs: s.len(),
+        reached: s
+            .iter()
+            .filter(|r| r.min_distance_to_source <= REACH_RADIUS)
+            .count(),
+        ended_within: s
+            .iter()
+            .filter(|r| r.final_distance_to_source <= REACH_RADIUS)
+            .count(),
+        ended_farther: s
+            .iter()
+            .filter(|r| r.final_distance_to_source > r.initial_distance_to_source)
+            .count(),
+        median_initial: median(col(&|r| r.initial_distance_to_source as f64)) as f32,
+        median_final: median(col(&|r| r.final_distance_to_source as f64)) as f32,
+        max_final: s
+            .iter()
+            .map(|r| r.final_distance_to_source)
+            .fold(0.0, f32::max),
+        median_wall_per_simulated_s: median(col(&|r| r.wall_s / r.simulated_s)),
+    }
+}
+
+/// A Markdown table of outcomes, one row per labelled set.
+pub fn outcome_table(rows: &[(String, Outcome)]) -> String {
+    let mut t = String::from(
+        "| set | runs | reached (min < 1.5 m) | ended within 1.5 m | ended farther than it started \
+         | median start distance (m) | median final distance (m) | largest final distance (m) \
+         | wall s per simulated s |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (label, o) in rows {
+        t += &format!(
+            "| {label} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} |\n",
+            o.runs,
+            o.reached,
+            o.ended_within,
+            o.ended_farther,
+            o.median_initial,
+            o.median_final,
+            o.max_final,
+            o.median_wall_per_simulated_s
+        );
+    }
+    t
+}
+
+/// Per run present in both sets (matched by index): the distance between their end points, m.
+pub fn endpoint_divergence(a: &SetSummary, b: &SetSummary) -> Vec<(usize, f32)> {
+    a.runs
+        .iter()
+        .filter_map(|ra| {
+            let rb = b.runs.iter().find(|rb| rb.index == ra.index)?;
+            Some((
+                ra.index,
+                ra.summary.final_center.distance(rb.summary.final_center),
+            ))
+        })
+        .collect()
+}
+
+/// The centre's path of a finished run, from its trajectory CSV in `dir`.
+pub fn read_path(dir: &Path, record: &RunRecord) -> RunnerResult<Vec<Vec2>> {
+    read_csv_path(&dir.join(&record.trajectory))
+}
+
+/// The centre's path in a trajectory CSV written by [`shoal_env::Recorder`].
+pub fn read_csv_path(path: &Path) -> RunnerResult<Vec<Vec2>> {
+    let text = std::fs::read_to_string(path).map_err(|source| RunnerError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let bad = |line: usize, why: &str| RunnerError::Mismatch {
+        dir: path.display().to_string(),
+        reason: format!("line {line}: {why}"),
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| bad(1, &format!("no `{name}` column")))
+    };
+    let (cx, cy) = (column("center_x")?, column("center_y")?);
+    let mut points = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        let value = |c: usize| -> RunnerResult<f32> {
+            cells
+                .get(c)
+                .and_then(|v| v.parse().ok())
+                .ok_or_else(|| bad(i + 2, "unreadable centre"))
+        };
+        points.push(Vec2::new(value(cx)?, value(cy)?));
+    }
+    Ok(points)
+}
+
+/// Draws every finished run of the set in `dir` on one plot with the source marked, like the
+/// paper's Figures 10–13, into `png`.
+pub fn plot_set(
+    dir: &Path,
+    summary: &SetSummary,
+    source: Vec2,
+    title: &str,
+    png: &Path,
+) -> RunnerResult<()> {
+    let runs = summary
+        .runs
+        .iter()
+        .map(|r| {
+            Ok(Run {
+                points: read_path(dir, r)?,
+                colour: None,
+            })
+        })
+        .collect::<RunnerResult<Vec<_>>>()?;
+    plot_runs(&runs, source, title, png)
+}
+
+/// Draws `runs` on one trajectory plot into `png`.
+pub fn plot_runs(runs: &[Run], source: Vec2, title: &str, png: &Path) -> RunnerResult<()> {
+    let figure = TrajectoryFigure {
+        title: Some(title.to_string()),
+        source: Some(source),
+        ..Default::default()
+    }
+    .draw(runs)?;
+    save_png(&figure.image, png)?;
+    Ok(())
+}
