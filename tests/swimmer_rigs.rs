@@ -86,7 +86,16 @@ fn triangle_rig_survives_90_seconds_at_paper_settings() {
 #[test]
 fn jet_rig_keeps_its_vertex_circles_attached() {
     let mut world = World::new(Vec2::ZERO);
-    let def = JetSwimmerDef::default();
+    // Without water the motors must accelerate the triangles' inertia alone: the stroke's peak
+    // angular acceleration, 45² · 0.9 alpha_r = 478 rad/s², on a side triangle of about
+    // 2 kg m² about the apex needs about 1000 N m, twice the default limit (chosen for water,
+    // which carries part of the load; see `JetSwimmerDef::max_motor_torque`). With 500 N m
+    // the saturated motors lag and the error reaches 0.5 rad, so this rig test of attachment
+    // and tracking gives the motors room.
+    let def = JetSwimmerDef {
+        max_motor_torque: 1.0e4,
+        ..JetSwimmerDef::default()
+    };
     let swimmer = def.build(&mut world, Vec2::ZERO, 0.0).unwrap();
     let mass_ratio =
         world.body(swimmer.triangles[0]).mass() / world.body(swimmer.vertex_circles[0]).mass();

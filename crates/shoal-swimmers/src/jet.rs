@@ -350,13 +350,22 @@ impl JetController {
         // Joint-angle sign of each chamber's opening: left opens with a negative joint angle.
         let sign = [-1.0, 1.0];
         for k in 0..2 {
-            let feed_forward = (next[k] - reference[k]) / dt;
-            let speed = sign[k] * (feed_forward + self.pi[k].update(reference[k] - opening[k], dt));
             let joint = world.joint_mut(swimmer.chamber_joints[k]);
             let revolute = joint.as_revolute_mut().ok_or_else(|| {
                 invalid("JetSwimmer.chamber_joints", k, "is not a revolute joint")
             })?;
-            revolute.set_motor_speed(speed)?;
+            // The motor torque of the last step at its limit: the error cannot be corrected
+            // faster, so the integral is held (anti-windup).
+            let saturated = dt > 0.0
+                && revolute.motor_torque(1.0 / dt).abs() >= 0.999 * revolute.max_motor_torque();
+            let error = reference[k] - opening[k];
+            let correction = if saturated {
+                self.pi[k].update_held(error)
+            } else {
+                self.pi[k].update(error, dt)
+            };
+            let feed_forward = (next[k] - reference[k]) / dt;
+            revolute.set_motor_speed(sign[k] * (feed_forward + correction))?;
         }
         Ok(())
     }

@@ -40,6 +40,13 @@ impl PiController {
     }
 
     /// Clears the integral.
+    /// Like [`update`](Self::update) but without integrating: for steps in which the actuator
+    /// the output drives is saturated (conditional-integration anti-windup), so that the
+    /// integral does not grow while the error cannot be corrected and overshoot once it can.
+    pub fn update_held(&mut self, error: f32) -> f32 {
+        (self.kp * error + self.ki * self.integral).clamp(-self.max_output, self.max_output)
+    }
+
     pub fn reset(&mut self) {
         self.integral = 0.0;
     }
@@ -62,6 +69,16 @@ mod tests {
         }
         // After 5 s (>> the closed-loop time constant ~0.05 s) the error is at round-off level.
         assert!((angle - 1.0).abs() < 1e-4, "angle {angle}");
+    }
+
+    #[test]
+    fn held_update_does_not_integrate() {
+        let mut c = PiController::new(2.0, 10.0, 100.0);
+        c.update(1.0, 0.1);
+        // Integral 0.1 now: a held update gives kp·e + ki·0.1 and leaves it there.
+        assert_eq!(c.update_held(1.0), 3.0);
+        assert_eq!(c.update_held(1.0), 3.0);
+        assert!((c.update(1.0, 0.1) - 4.0).abs() < 1e-6);
     }
 
     #[test]
