@@ -7,7 +7,7 @@
 //! `table.md` and a trajectory plot per swimmer to `swimmer_{a,b,c}.png`.
 
 use clap::Parser;
-use shoal::sets::{outcome, outcome_table, plot_set, SetArgs};
+use shoal::sets::{outcome, outcome_table, particle_band, plot_set, SetArgs};
 
 #[derive(Parser, Debug)]
 struct Args {
@@ -68,6 +68,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             x.to_uppercase(),
             png.display()
         );
+        if let Some((lo, hi, first)) = particle_band(&dir, &summary)? {
+            checks.push(format!(
+                "Swimmer {}: particle count {lo} to {hi} over every sample of every run (start {first})",
+                x.to_uppercase()
+            ));
+        }
         rows.push((format!("Swimmer {}, cloud", x.to_uppercase()), o));
     }
     let table = outcome_table(&rows);

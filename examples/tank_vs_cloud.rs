@@ -1,16 +1,20 @@
 //! The paper's Figure 13: Swimmer B from the same 40 starts in the 20 m tank and in the
-//! particle cloud, 90 s each, with the per-run divergence of their end points.
+//! particle cloud, 90 s each, with the per-run divergence of their end points; and the same
+//! starts in the mobile tank (the paper's next stage), with both moving environments'
+//! particle-count bands.
 //!
 //! `cargo run --release --example tank_vs_cloud` (the tank set is the long one: about
 //! 2.5 ms a step per run, so 40 runs of 90 s take over an hour on 2 cores; `--runs 4
-//! --duration 20` for a quick look). The sets go to `out/tank_vs_cloud/{tank,cloud}/`; writes
+//! --duration 20` for a quick look). The sets go to `out/tank_vs_cloud/{tank,cloud,mobile_tank}/`; writes
 //! `table.md` and `tank_vs_cloud.png` (tank paths blue, cloud paths orange, as the paper's
 //! figure shows the two sets together).
 
 use clap::Parser;
 use shoal::render::figures::Run;
 use shoal::render::Rgba;
-use shoal::sets::{endpoint_divergence, outcome, outcome_table, plot_runs, read_path, SetArgs};
+use shoal::sets::{
+    endpoint_divergence, outcome, outcome_table, particle_band, plot_runs, read_path, SetArgs,
+};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -30,13 +34,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let tank_dir = out.join("tank");
     let tank = args.set.scenario("tank_swimmer_b")?;
     let cloud = args.set.scenario("cloud_swimmer_b")?;
+    let mobile = args.set.scenario("mobile_tank_swimmer_b")?;
+    let mobile_dir = out.join("mobile_tank");
     let cloud_summary = args.set.run(&cloud, &cloud_dir)?;
     let tank_summary = args.set.run(&tank, &tank_dir)?;
+    let mobile_summary = args.set.run(&mobile, &mobile_dir)?;
     let rows = vec![
         ("Swimmer B, 20 m tank".to_string(), outcome(&tank_summary)),
         ("Swimmer B, cloud".to_string(), outcome(&cloud_summary)),
+        ("Swimmer B, mobile tank".to_string(), outcome(&mobile_summary)),
     ];
     let mut report = outcome_table(&rows);
+    for (name, dir, summary) in [
+        ("cloud", &cloud_dir, &cloud_summary),
+        ("mobile tank", &mobile_dir, &mobile_summary),
+    ] {
+        if let Some((lo, hi, first)) = particle_band(dir, summary)? {
+            report += &format!(
+                "\nParticle count in the {name} over every recorded sample of every run: {lo} to {hi} \
+                 (start {first}; {:+.1} % to {:+.1} %).\n",
+                100.0 * (lo as f64 / first as f64 - 1.0),
+                100.0 * (hi as f64 / first as f64 - 1.0)
+            );
+        }
+    }
     let divergence = endpoint_divergence(&tank_summary, &cloud_summary);
     let mut d: Vec<f32> = divergence.iter().map(|&(_, d)| d).collect();
     d.sort_by(f32::total_cmp);

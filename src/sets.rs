@@ -261,3 +261,31 @@ pub fn plot_runs(runs: &[Run], source: Vec2, title: &str, png: &Path) -> RunnerR
     save_png(&figure.image, png)?;
     Ok(())
 }
+
+/// Smallest and largest live particle count recorded in any run of the set in `dir` (the
+/// trajectories' `particles` column), and the count at the start of the first run.
+pub fn particle_band(dir: &Path, summary: &SetSummary) -> RunnerResult<Option<(u64, u64, u64)>> {
+    let mut band: Option<(u64, u64, u64)> = None;
+    for r in &summary.runs {
+        let path = dir.join(&r.trajectory);
+        let text = std::fs::read_to_string(&path).map_err(|source| RunnerError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+        let Some(col) = header.iter().position(|h| *h == "particles") else {
+            continue;
+        };
+        for line in lines {
+            let Some(n) = line.split(',').nth(col).and_then(|v| v.parse::<u64>().ok()) else {
+                continue;
+            };
+            band = Some(match band {
+                None => (n, n, n),
+                Some((lo, hi, first)) => (lo.min(n), hi.max(n), first),
+            });
+        }
+    }
+    Ok(band)
+}
