@@ -23,7 +23,7 @@ mod trajectories;
 
 use clap::Parser;
 use shoal::env::{EnvResult, Simulation};
-use shoal::render::{save_png, Pixmap};
+use shoal::render::{save_png_indexed, Pixmap};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -120,9 +120,10 @@ pub fn run_until(sim: &mut Simulation, t: f64, mut each: impl FnMut(&Simulation)
     Ok(())
 }
 
-/// Saves `image` as `dir/name` and returns the path.
+/// Saves `image` as `dir/name`, a 256-colour PNG (a few hundred KB at most), and returns
+/// the path.
 pub fn save(image: &Pixmap, dir: &Path, name: &str) -> FigResult<Vec<PathBuf>> {
     let path = dir.join(name);
-    save_png(image, &path)?;
+    save_png_indexed(image, &path)?;
     Ok(vec![path])
 }

@@ -8,7 +8,7 @@ use shoal::env::{
     SwimmerSpec, Tank, TankDef,
 };
 use shoal::frames::frame_of;
-use shoal::render::{render, Camera, Frame, ParticleColouring, RenderStyle, Rgba};
+use shoal::render::{render, Camera, Frame, ParticleColouring, RenderStyle, Rgba, Segment};
 use shoal::rigid::BodyType;
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::Chemotaxis;
@@ -40,9 +40,20 @@ impl Trails {
         }
     }
 
+    /// The scene with the trails moved on top of the water (as segments, which are drawn
+    /// after particles and bodies): in a full tank they would otherwise be hidden.
     fn frame(&self, sim: &Simulation) -> Frame {
         let mut f = frame_of(sim, &self.center, &self.front);
         f.particles.radius *= DOT;
+        for t in std::mem::take(&mut f.trails) {
+            f.segments.extend(t.points.windows(2).map(|w| Segment {
+                a: w[0],
+                b: w[1],
+                colour: t.colour,
+                width_px: t.width_px,
+                style: t.style,
+            }));
+        }
         f
     }
 }
@@ -109,8 +120,8 @@ fn cloud() -> FigResult<Box<ParticleCloud>> {
     Ok(Box::new(ParticleCloud::new(ParticleCloudDef::default())?))
 }
 
-/// Fig. 1: Swimmer B in the paper's 20 m tank, from the main job's seed-1 start, 1.5 s in
-/// (0.7 s of settling, then 0.8 s of swimming): the whole tank, the gradient around the source
+/// Fig. 1: Swimmer B in the paper's 20 m tank, from the main job's seed-1 start, 3 s in
+/// (0.7 s of settling, then 2.3 s of swimming): the whole tank, the gradient around the source
 /// at its centre.
 pub fn fig01_tank(out: &Path) -> FigResult<Vec<PathBuf>> {
     let mut sim = Simulation::new(
@@ -122,13 +133,13 @@ pub fn fig01_tank(out: &Path) -> FigResult<Vec<PathBuf>> {
         StepSettings::default(),
     )?;
     let mut trails = Trails::default();
-    run_until(&mut sim, 1.5, |s| trails.observe(s))?;
+    run_until(&mut sim, 3.0, |s| trails.observe(s))?;
     let mut frame = trails.frame(&sim);
     paint_bodies(&mut frame, &sim, BODY_LIGHT);
     let camera = Camera::new(Vec2::ZERO, 22.4, PX)?;
     let style = RenderStyle {
         gradient_falloff_m: 6.0,
-        ..speed_style(1.0)
+        ..speed_style(3.0)
     };
     save(&render(&frame, &camera, &style)?, out, "fig01_tank.png")
 }
@@ -144,7 +155,7 @@ fn cloud_swim() -> FigResult<(Simulation, Trails)> {
         StepSettings::default(),
     )?;
     let mut trails = Trails::default();
-    run_until(&mut sim, 5.0, |s| trails.observe(s))?;
+    run_until(&mut sim, 8.0, |s| trails.observe(s))?;
     Ok((sim, trails))
 }
 
@@ -158,9 +169,11 @@ pub fn fig02_cloud(out: &Path) -> FigResult<Vec<PathBuf>> {
     let (sim, trails) = cloud_swim()?;
     let mut frame = trails.frame(&sim);
     paint_bodies(&mut frame, &sim, BODY_LIGHT);
-    let style = speed_style(2.0);
+    // The cloud's water moves with the swimmer (docs/reproduction.md): 4 m/s keeps it from
+    // saturating.
+    let style = speed_style(4.0);
     save(
-        &render(&frame, &follow(&sim, 9.0)?, &style)?,
+        &render(&frame, &follow(&sim, 12.0)?, &style)?,
         out,
         "fig02_cloud.png",
     )
@@ -174,7 +187,7 @@ pub fn fig03_cloud_bands(out: &Path) -> FigResult<Vec<PathBuf>> {
     tags_as_groups(&mut frame);
     paint_bodies(&mut frame, &sim, Rgba::rgb(200, 40, 40));
     save(
-        &render(&frame, &follow(&sim, 9.0)?, &band_style())?,
+        &render(&frame, &follow(&sim, 12.0)?, &band_style())?,
         out,
         "fig03_cloud.png",
     )
@@ -196,7 +209,7 @@ pub fn fig04_cloud_at_source(out: &Path) -> FigResult<Vec<PathBuf>> {
     let mut frame = trails.frame(&sim);
     tags_as_groups(&mut frame);
     paint_bodies(&mut frame, &sim, Rgba::rgb(200, 40, 40));
-    let camera = Camera::new(Vec2::ZERO, 9.0, PX)?;
+    let camera = Camera::new(0.5 * (sim.pose().center + sim.source), 9.0, PX)?;
     save(
         &render(&frame, &camera, &band_style())?,
         out,
@@ -204,9 +217,9 @@ pub fn fig04_cloud_at_source(out: &Path) -> FigResult<Vec<PathBuf>> {
     )
 }
 
-/// The jet swimmer driven by `stroke` in a 12 m tank, from (-3.5, -1) heading along +x, to
-/// 2 s (1.3 s of strokes).
-fn jet_in_tank(stroke: JetStroke, name: &str, out: &Path) -> FigResult<Vec<PathBuf>> {
+/// The jet swimmer driven by `stroke` in a 12 m tank, from (-4.5, -1) heading along +x, to
+/// `until` s (strokes start at 0.7 s).
+fn jet_in_tank(stroke: JetStroke, until: f64, name: &str, out: &Path) -> FigResult<Vec<PathBuf>> {
     let spec = SwimmerSpec::Jet {
         body: JetSwimmerDef::default(),
         controller: JetController {
@@ -216,28 +229,30 @@ fn jet_in_tank(stroke: JetStroke, name: &str, out: &Path) -> FigResult<Vec<PathB
     };
     let mut sim = Simulation::new(
         &spec,
-        Vec2::new(-3.5, -1.0),
+        Vec2::new(-4.5, -1.0),
         0.0,
         tank(12.0)?,
         Vec2::ZERO,
         StepSettings::default(),
     )?;
     let mut trails = Trails::default();
-    run_until(&mut sim, 2.0, |s| trails.observe(s))?;
+    run_until(&mut sim, until, |s| trails.observe(s))?;
     let mut frame = trails.frame(&sim);
     paint_bodies(&mut frame, &sim, BODY_LIGHT);
     let camera = Camera::new(Vec2::ZERO, 14.4, PX)?;
-    save(&render(&frame, &camera, &speed_style(2.0))?, out, name)
+    // The jet's strokes stir the whole tank to several m/s.
+    save(&render(&frame, &camera, &speed_style(5.0))?, out, name)
 }
 
-/// Fig. 8: the jet swimmer, both chambers alike, swims straight.
+/// Fig. 8: the jet swimmer, both chambers alike, swims straight: stopped at 1.2 s, before it
+/// reaches the far wall (it crosses the tank in about half a second of strokes).
 pub fn fig08_jet_straight(out: &Path) -> FigResult<Vec<PathBuf>> {
-    jet_in_tank(JetStroke::Both, "fig08_jet_straight.png", out)
+    jet_in_tank(JetStroke::Both, 1.2, "fig08_jet_straight.png", out)
 }
 
-/// Fig. 9: the right chamber only turns it left.
+/// Fig. 9: the right chamber only turns it left (2 s).
 pub fn fig09_jet_turning(out: &Path) -> FigResult<Vec<PathBuf>> {
-    jet_in_tank(JetStroke::RightOnly, "fig09_jet_turning.png", out)
+    jet_in_tank(JetStroke::RightOnly, 2.0, "fig09_jet_turning.png", out)
 }
 
 /// Band of each particle by handle: the handle table entry's generation when it was first
@@ -277,7 +292,8 @@ impl Bands {
 }
 
 /// Fig. 16: Swimmer B in the mobile tank, which follows it; water re-created at the leading
-/// wall is coloured by the half second it entered in.
+/// wall is coloured by the second it entered in (black, white, black, ...); the water the
+/// run started with is blue.
 pub fn fig16_mobile_tank(out: &Path) -> FigResult<Vec<PathBuf>> {
     let mut sim = Simulation::new(
         &SwimmerSpec::chemotaxis(Chemotaxis::SwimmerB),
@@ -290,7 +306,7 @@ pub fn fig16_mobile_tank(out: &Path) -> FigResult<Vec<PathBuf>> {
     let mut trails = Trails::default();
     let mut bands = Bands {
         seen: Vec::new(),
-        period_s: 0.5,
+        period_s: 1.0,
     };
     run_until(&mut sim, 6.0, |s| {
         trails.observe(s);
@@ -299,6 +315,12 @@ pub fn fig16_mobile_tank(out: &Path) -> FigResult<Vec<PathBuf>> {
     let mut frame = trails.frame(&sim);
     frame.particles.groups = bands.tags(&sim);
     paint_bodies(&mut frame, &sim, Rgba::rgb(200, 40, 40));
+    // The default wall grey is close to the band style's background.
+    for p in &mut frame.polygons {
+        if Some(p.fill) == walls_colour(&sim) {
+            p.fill = Rgba::rgb(45, 45, 52);
+        }
+    }
     let walls = sim
         .world
         .bodies()

@@ -7,7 +7,8 @@ use shoal::env::{Simulation, StepSettings, Swimmer, Tank, TankDef};
 use shoal::experiments::open_loop_gait;
 use shoal::frames::frame_of;
 use shoal::render::figures::{
-    stance_frame, tile, PanelFigure, ParticleTrace, StanceStyle, TraceColouring, TraceFigure,
+    colour_bar_room, stance_frame, tile, PanelFigure, ParticleTrace, StanceStyle, TraceColouring,
+    TraceFigure,
 };
 use shoal::render::font::{draw_text, Align};
 use shoal::render::{Aabb, ColourMap, Frame, Pixmap, Rgba};
@@ -52,10 +53,11 @@ fn one_stroke_traces(
     angular_frequency: f32,
     every: u64,
     reach: f32,
-) -> FigResult<(Vec<ParticleTrace>, Frame)> {
+) -> FigResult<(Vec<ParticleTrace>, Frame, [Vec2; 3])> {
     let mut sim = gait_in_tank(0.0, 0.0, angular_frequency, Vec2::new(-1.0, 0.0))?;
     run_until(&mut sim, STROKE_START, |_| {})?;
     let centre = sim.pose().center;
+    let body = apices(&sim);
     let fluid = sim.environment.fluid().ok_or("the tank has water")?;
     let handles: Vec<_> = (0..fluid.len())
         .filter(|&s| (fluid.positions()[s] - centre).length() < reach)
@@ -83,18 +85,28 @@ fn one_stroke_traces(
             sample(s, &mut traces);
         }
     })?;
-    Ok((traces, bodies))
+    Ok((traces, bodies, body))
 }
 
-/// A speed that most of the wake stays under: the 99th percentile of all samples, m/s, so a
-/// few tunnelling particles (the paper notes them too) do not wash out the colour scale.
-fn p99(traces: &[ParticleTrace]) -> f32 {
+/// A speed that most of the outside wake stays under: the 99th percentile of the samples of
+/// particles that start outside the triangle, m/s. The cavity's water is excluded because it
+/// is squeezed by the body and, with the few tunnelling particles the paper notes too, far
+/// faster than the wake: on its scale the wake would be one colour.
+fn p99(traces: &[ParticleTrace], body: [Vec2; 3]) -> f32 {
     let mut v: Vec<f32> = traces
         .iter()
+        .filter(|t| t.positions.first().is_some_and(|&p| !inside(p, body)))
         .flat_map(|t| t.speeds.iter().copied())
         .collect();
     v.sort_by(f32::total_cmp);
     v.get(v.len() * 99 / 100).copied().unwrap_or(1.0).max(1e-3)
+}
+
+/// Whether `p` is inside the triangle `t` (either winding).
+fn inside(p: Vec2, t: [Vec2; 3]) -> bool {
+    let s = |a: Vec2, b: Vec2| (b - a).perp_dot(p - a);
+    let (d0, d1, d2) = (s(t[0], t[1]), s(t[1], t[2]), s(t[2], t[0]));
+    (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0) || (d0 <= 0.0 && d1 <= 0.0 && d2 <= 0.0)
 }
 
 fn titled(mut img: Pixmap, title: &str) -> Pixmap {
@@ -110,15 +122,16 @@ pub fn fig14_traces(out: &Path) -> FigResult<Vec<PathBuf>> {
     // Within 1.5 body lengths of the faces the swimmer moves the water (the paper's
     // observation): 0.6 m centroid-to-face plus 3 m.
     let reach = 3.6;
-    let (fast, fast_body) = one_stroke_traces(90.0, 1, reach)?;
-    let (slow, slow_body) = one_stroke_traces(std::f32::consts::TAU, 10, reach)?;
-    let max_speed = p99(&fast);
+    let (fast, fast_body, fast_apices) = one_stroke_traces(90.0, 1, reach)?;
+    let (slow, slow_body, slow_apices) = one_stroke_traces(std::f32::consts::TAU, 10, reach)?;
+    let max_speed = p99(&fast, fast_apices);
     let mut bounds = Aabb::EMPTY;
     for t in fast.iter().chain(&slow) {
         t.positions.iter().for_each(|&p| bounds.add_point(p));
     }
+    let side = 480;
     let base = TraceFigure {
-        pixels: (560, 560),
+        pixels: (side, side),
         bounds: Some(bounds),
         line_width_px: 1.0,
         ..TraceFigure::default()
@@ -128,8 +141,13 @@ pub fn fig14_traces(out: &Path) -> FigResult<Vec<PathBuf>> {
         max_speed: Some(max_speed),
         map: ColourMap::Viridis,
     };
+    // The speed panels are widened by their colour bar's room, so all four plots share one
+    // scale in metres.
+    let bar_room = colour_bar_room(16.0 * base.text_scale as f32, base.text_scale) + 10.0;
     let panel = |traces: &[ParticleTrace], body: &Frame, c: &TraceColouring| {
+        let wide = matches!(c, TraceColouring::BySpeed { .. });
         TraceFigure {
+            pixels: (side + if wide { bar_room as u32 } else { 0 }, side),
             colouring: c.clone(),
             overlay: Some(body.clone()),
             ..base.clone()
@@ -149,7 +167,7 @@ pub fn fig14_traces(out: &Path) -> FigResult<Vec<PathBuf>> {
          p99 of 1 Hz {:.3} m/s",
         fast.len(),
         slow.len(),
-        p99(&slow)
+        p99(&slow, slow_apices)
     );
     save(&img, out, "fig14_traces.png")
 }
@@ -170,18 +188,24 @@ pub fn fig15_quarters(out: &Path) -> FigResult<Vec<PathBuf>> {
     run_until(&mut sim, STROKE_START, |_| {})?;
     let period = TAU / 90.0;
     let style = StanceStyle::default();
+    // Drawn turned about the stroke's first centroid so the swimmer faces up, as in the
+    // paper (after 1 s of turning its heading is anywhere).
+    let pose = sim.pose();
+    let turn = Vec2::from_angle(std::f32::consts::FRAC_PI_2 - pose.heading);
+    let up = move |p: Vec2| pose.center + turn.rotate(p - pose.center);
+    let apices_up = move |s: &Simulation| apices(s).map(up);
     let mut frames = Vec::with_capacity(4);
     for q in 1..=4 {
-        let start = apices(&sim);
+        let start = apices_up(&sim);
         let mut tracks = vec![Vec::new(); 3];
         let mut push = |s: &Simulation| {
-            for (t, p) in tracks.iter_mut().zip(apices(s)) {
+            for (t, p) in tracks.iter_mut().zip(apices_up(s)) {
                 t.push(p);
             }
         };
         push(&sim);
         run_until(&mut sim, STROKE_START + period * q as f64 / 4.0, &mut push)?;
-        frames.push(stance_frame(start, apices(&sim), &tracks, &style));
+        frames.push(stance_frame(start, apices_up(&sim), &tracks, &style));
     }
     let fig = PanelFigure {
         panel_px: (300, 300),

@@ -5,7 +5,7 @@ use crate::FigResult;
 use glam::Vec2;
 use shoal::env::Scenario;
 use shoal::render::figures::{Run, TrajectoryFigure};
-use shoal::render::save_png;
+use shoal::render::save_png_indexed;
 use shoal::runner::SetSummary;
 use std::path::{Path, PathBuf};
 
@@ -74,6 +74,6 @@ pub fn draw_runs_dir(dir: &Path, out: &Path) -> FigResult<PathBuf> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "runs".into());
     let path = out.join(format!("trajectories_{name}.png"));
-    save_png(&fig.image, &path)?;
+    save_png_indexed(&fig.image, &path)?;
     Ok(path)
 }

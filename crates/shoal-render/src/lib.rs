@@ -30,6 +30,7 @@ mod error;
 pub mod figures;
 pub mod font;
 mod frame;
+mod indexed;
 mod output;
 mod raster;
 mod render;
@@ -39,6 +40,7 @@ pub use camera::{Aabb, Camera, Projection};
 pub use colour::{categorical, ColourLut, ColourMap, Rgba};
 pub use error::RenderError;
 pub use frame::{Circle, Frame, LineStyle, ParticleLayer, Polygon, Segment, Trail};
+pub use indexed::save_png_indexed;
 pub use output::{
     encode_mp4_with_ffmpeg, encode_mp4_with_ffmpeg_on_path, frame_path, save_png, GifWriter,
     PngSequence,
