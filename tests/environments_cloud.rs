@@ -319,3 +319,74 @@ fn cloud_is_deterministic_for_a_seed() {
     let c = run(8);
     assert_ne!(a.1, c.1, "the seed has no effect");
 }
+
+/// Work of `steps` steps of Swimmer C in the cloud with the whole scene (swimmer and source)
+/// translated by `offset`: mean contacts per step, mean body contacts per step, and the
+/// smallest and largest live particle count.
+fn cloud_work(offset: Vec2, seed: u64, steps: usize) -> (f64, f64, usize, usize) {
+    let cloud = ParticleCloud::new(ParticleCloudDef {
+        seed,
+        ..ParticleCloudDef::default()
+    })
+    .unwrap();
+    let mut s = Simulation::new(
+        &SwimmerSpec::chemotaxis(Chemotaxis::SwimmerC),
+        offset + Vec2::new(-2.0, 1.0),
+        0.3,
+        Box::new(cloud),
+        offset,
+        StepSettings::default(),
+    )
+    .unwrap();
+    let (mut contacts, mut body_contacts) = (0usize, 0usize);
+    let (mut lo, mut hi) = (usize::MAX, 0usize);
+    for _ in 0..steps {
+        s.step().unwrap();
+        let fluid = s.environment.fluid().unwrap();
+        contacts += fluid.contact_count();
+        body_contacts += fluid.body_contacts().len();
+        lo = lo.min(fluid.live_count());
+        hi = hi.max(fluid.live_count());
+    }
+    (
+        contacts as f64 / steps as f64,
+        body_contacts as f64 / steps as f64,
+        lo,
+        hi,
+    )
+}
+
+/// The cloud's cost does not grow with the world: the same scene 100 m and 10 km from the
+/// origin (where Swimmer C ends up escaping) does the same work per step as at the origin —
+/// the same particle count and, within round-off-driven divergence, the same contacts. Time
+/// per step is measured in `benches/cloud_distance.rs`; this checks what drives it.
+#[test]
+fn cloud_work_per_step_is_independent_of_where_the_swimmer_is() {
+    // 1.5 s: through the 0.7 s start and 0.8 s of strokes.
+    let steps = 1500;
+    let (c0, b0, lo0, hi0) = cloud_work(Vec2::ZERO, 0, steps);
+    // Far out, f32 round-off is coarser (an ulp of 4.9e-4 m at 7 km), so the runs are not
+    // bit-identical and diverge like runs with another exchange seed do. The yardstick is
+    // that spread, measured here at the origin; a grid or cloud that grew with distance would
+    // multiply the counts instead.
+    let (mut spread_c, mut spread_b) = (0.0f64, 0.0f64);
+    for seed in [1, 2] {
+        let (c, b, _, _) = cloud_work(Vec2::ZERO, seed, steps);
+        spread_c = spread_c.max((c / c0 - 1.0).abs());
+        spread_b = spread_b.max((b / b0 - 1.0).abs());
+    }
+    for offset in [Vec2::new(100.0, 0.0), Vec2::new(7000.0, -7000.0)] {
+        let (c, b, lo, hi) = cloud_work(offset, 0, steps);
+        // Twice the seed spread plus 1 % for the few samples.
+        assert!(
+            (c / c0 - 1.0).abs() < 2.0 * spread_c + 0.01,
+            "offset {offset}: {c:.0} contacts/step vs {c0:.0} at the origin (seed spread {spread_c:.3})"
+        );
+        assert!(
+            (b / b0 - 1.0).abs() < 2.0 * spread_b + 0.01,
+            "offset {offset}: {b:.0} body contacts/step vs {b0:.0} at the origin (seed spread {spread_b:.3})"
+        );
+        // The exchange keeps the count; strays (none expected) could only lower it.
+        assert_eq!((lo, hi), (lo0, hi0), "offset {offset}: particle count band");
+    }
+}
