@@ -390,3 +390,49 @@ fn cloud_work_per_step_is_independent_of_where_the_swimmer_is() {
         assert_eq!((lo, hi), (lo0, hi0), "offset {offset}: particle count band");
     }
 }
+
+/// The jet swimmer with `stroke` in the mobile tank for 2.7 s (2 s of strokes): forward speed
+/// along the initial heading (m/s) and turning rate (rad/s) over the strokes.
+fn jet_in_mobile_tank(stroke: shoal_swimmers::jet::JetStroke) -> (f32, f32) {
+    use shoal_swimmers::jet::{JetController, JetSwimmerDef};
+    let spec = SwimmerSpec::Jet {
+        body: JetSwimmerDef::default(),
+        controller: JetController {
+            stroke,
+            ..JetController::default()
+        },
+    };
+    let tank = MobileTank::new(MobileTankDef::default()).unwrap();
+    let mut s = sim(&spec, Box::new(tank));
+    s.run(700).unwrap();
+    let (p0, h0) = (s.pose().center, s.pose().heading);
+    let mut heading = h0;
+    let mut last = h0;
+    for _ in 0..2000 {
+        s.step().unwrap();
+        heading += shoal_env::run::wrap_angle(s.pose().heading - last);
+        last = s.pose().heading;
+    }
+    let forward = (s.pose().center - p0).dot(Vec2::from_angle(h0)) / 2.0;
+    (forward, (heading - h0) / 2.0)
+}
+
+/// The mobile tank supports the jet swimmer, which the cloud does not (the paper's reason for
+/// it): both chambers swim straight, one chamber turns it to the other side.
+#[test]
+fn jet_swims_straight_and_turns_both_ways_in_the_mobile_tank() {
+    use shoal_swimmers::jet::JetStroke;
+    let (v, w) = jet_in_mobile_tank(JetStroke::Both);
+    // Measured over these 2 s: 2.3 m/s (the 20 m tank: 2.6) at -0.04 rad/s. Straight: less
+    // than 0.3 rad/s, a tenth of a one-chamber turn; travelling: over 1 m/s.
+    assert!(v > 1.0, "straight speed {v} m/s");
+    assert!(w.abs() < 0.3, "straight run turns at {w} rad/s");
+    let (_, left) = jet_in_mobile_tank(JetStroke::RightOnly);
+    let (_, right) = jet_in_mobile_tank(JetStroke::LeftOnly);
+    // Measured 2.6 and -3.0 rad/s; 1 rad/s is over three times the straight run's bound.
+    assert!(
+        left > 1.0,
+        "right chamber turns at {left} rad/s (left is positive)"
+    );
+    assert!(right < -1.0, "left chamber turns at {right} rad/s");
+}
