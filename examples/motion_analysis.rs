@@ -25,13 +25,16 @@ struct Args {
     /// Tank side, m.
     #[arg(long, default_value_t = 20.0)]
     side: f32,
+    /// Run only the runs whose name contains this (e.g. `cloud`, `drag`).
+    #[arg(long)]
+    only: Option<String>,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let tank = EnvChoice::Tank(args.side);
     let sine = StrokeShape::Sine;
-    let runs = vec![
+    let mut runs = vec![
         (
             "forward_14hz_tank",
             open_loop_gait(0.0, 0.0, 90.0, sine),
@@ -57,6 +60,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "left_leads_tank",
             open_loop_gait(FRAC_PI_2, 0.0, 90.0, sine),
             tank,
+        ),
+        (
+            "forward_14hz_cloud",
+            open_loop_gait(0.0, 0.0, 90.0, sine),
+            EnvChoice::Cloud,
+        ),
+        (
+            "right_leads_cloud",
+            open_loop_gait(0.0, FRAC_PI_2, 90.0, sine),
+            EnvChoice::Cloud,
+        ),
+        (
+            "left_leads_cloud",
+            open_loop_gait(FRAC_PI_2, 0.0, 90.0, sine),
+            EnvChoice::Cloud,
         ),
         (
             "right_leads_no_fluid",
@@ -98,6 +116,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             EnvChoice::Drag,
         ),
     ];
+    if let Some(only) = &args.only {
+        runs.retain(|(name, _, _)| name.contains(only.as_str()));
+    }
     run_gait_table(runs, args.duration, &args.out)?;
     Ok(())
 }

@@ -42,7 +42,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rows = vec![
         ("Swimmer B, 20 m tank".to_string(), outcome(&tank_summary)),
         ("Swimmer B, cloud".to_string(), outcome(&cloud_summary)),
-        ("Swimmer B, mobile tank".to_string(), outcome(&mobile_summary)),
+        (
+            "Swimmer B, mobile tank".to_string(),
+            outcome(&mobile_summary),
+        ),
     ];
     let mut report = outcome_table(&rows);
     for (name, dir, summary) in [
