@@ -1,6 +1,7 @@
 //! The particle system definition and the per-step constants liquidfun derives from it.
 
 use crate::error::{check_finite, check_finite_vec, check_non_negative, check_positive, invalid};
+use crate::time_scaling::TimeScaling;
 use crate::ParticleResult;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
@@ -49,6 +50,10 @@ pub struct ParticleSystemDef {
     pub iterations: u32,
     /// Contact-stage ordering.
     pub mode: SolverMode,
+    /// How pressure, damping and the velocity limit depend on the step: liquidfun's per-step
+    /// rules (default), or the fluid of a reference step at any step (see
+    /// [`crate::time_scaling`]).
+    pub time_scaling: TimeScaling,
 }
 
 impl Default for ParticleSystemDef {
@@ -62,6 +67,7 @@ impl Default for ParticleSystemDef {
             max_count: 0,
             iterations: 1,
             mode: SolverMode::default(),
+            time_scaling: TimeScaling::PerStep,
         }
     }
 }
@@ -84,7 +90,7 @@ impl ParticleSystemDef {
                 "must be 1 to 8 (liquidfun's clamp)",
             ));
         }
-        Ok(())
+        self.time_scaling.validate()
     }
 
     /// Particle diameter, m.
@@ -119,6 +125,8 @@ pub(crate) struct StepConsts {
     pub max_pressure: f32,
     pub velocity_per_pressure: f32,
     pub linear_damping: f32,
+    /// Cap on `linear_damping · w` (infinite unless a coarse step is time-scaled).
+    pub linear_damping_cap: f32,
     pub quadratic_damping: f32,
     pub particle_mass: f32,
     pub particle_inv_mass: f32,
@@ -139,8 +147,17 @@ impl StepConsts {
         let inv_dt = (1.0 / dt) * iterations;
         let diameter = def.diameter();
         let critical_velocity = diameter * inv_dt;
-        let critical_velocity_sq = critical_velocity * critical_velocity;
-        let critical_pressure = def.density * critical_velocity_sq;
+        // The per-step rules' own step (liquidfun: this one; see `time_scaling`).
+        let rules = def.time_scaling.rules(dt_sub, inv_dt);
+        let pressure_velocity = diameter * rules.pressure_inv_dt;
+        let critical_pressure = def.density * (pressure_velocity * pressure_velocity);
+        let limit_velocity = diameter * rules.limit_inv_dt;
+        let critical_velocity_sq = limit_velocity * limit_velocity;
+        let linear_damping_cap = if rules.damping_cap.is_finite() {
+            def.damping_strength * rules.damping_cap
+        } else {
+            f32::INFINITY
+        };
         Ok(StepConsts {
             dt: dt_sub,
             inv_dt,
@@ -151,7 +168,8 @@ impl StepConsts {
             pressure_per_weight: def.pressure_strength * critical_pressure,
             max_pressure: MAX_PARTICLE_PRESSURE * critical_pressure,
             velocity_per_pressure: dt_sub / (def.density * diameter),
-            linear_damping: def.damping_strength,
+            linear_damping: def.damping_strength * rules.damping_scale,
+            linear_damping_cap,
             quadratic_damping: 1.0 / critical_velocity,
             particle_mass: def.particle_mass(),
             particle_inv_mass: def.particle_inv_mass(),

@@ -38,6 +38,7 @@ mod stages;
 pub mod storage;
 mod strips;
 pub mod system;
+pub mod time_scaling;
 
 pub use bodies::{FluidBodies, FluidBody, FluidBodyDesc, FluidFixture};
 pub use config::{ParticleSystemDef, SolverMode};
@@ -48,3 +49,4 @@ pub use group::{GroupId, ParticleGroupDef};
 pub use rigid_coupling::{step_coupled, CoupledStepError, RigidCoupling};
 pub use storage::ParticleHandle;
 pub use system::{ParticleSystem, StageTimes, NO_GROUP};
+pub use time_scaling::TimeScaling;
