@@ -178,3 +178,33 @@ pub fn gait_table(results: &[GaitResult]) -> String {
     }
     s
 }
+
+/// The rates of an open-loop gait in any environment and stepping: `spec` from the origin
+/// heading +x (source far away) in `environment` for `duration` s with `settings`; returns
+/// the summary, the forward speed along the initial heading (m/s) and the turning rate
+/// (rad/s, left positive), both over the time after `start_time` s (as [`run_gait`]).
+pub fn gait_rates(
+    spec: &SwimmerSpec,
+    environment: Box<dyn Environment>,
+    settings: StepSettings,
+    duration: f64,
+    start_time: f64,
+) -> EnvResult<(RunSummary, f32, f32)> {
+    let source = Vec2::new(1.0e3, 0.0);
+    let mut sim = Simulation::new(spec, Vec2::ZERO, 0.0, environment, source, settings)?;
+    let dt = settings.dt as f64;
+    let mut recorder = Recorder::new(((0.01 / dt).round() as u64).max(1))?;
+    let steps = (duration / dt).round() as u64;
+    let summary = run_recorded(&mut sim, steps, &mut recorder, |_, _| {})?;
+    let samples = recorder.samples();
+    let at_start = samples
+        .iter()
+        .find(|s| s.time >= start_time - 1e-9)
+        .copied()
+        .unwrap_or(samples[0]);
+    let active = (duration - at_start.time).max(dt) as f32;
+    let heading0 = Vec2::new(summary.start_heading.cos(), summary.start_heading.sin());
+    let forward = (summary.final_center - at_start.pose.center).dot(heading0) / active;
+    let turning = (summary.final_heading - at_start.pose.heading) / active;
+    Ok((summary, forward, turning))
+}

@@ -1,0 +1,770 @@
+//! Speed against error: how much accuracy each cheaper configuration gives up against the
+//! reference, the paper's 20 m tank at its settings (r = 0.125 m, dt = 1 ms, liquidfun's
+//! per-step rules).
+//!
+//! `cargo run --release --example speed_vs_error -- [--out out/speed_vs_error] [--starts 40]
+//!  [--b-duration 90] [--gait-duration 5] [--only env|dt|radius] [--reference DIR] [--threads 2]`
+//!
+//! Sweeps (each configuration differs from the reference in one thing):
+//! * `env`: the tank at 10, 14 and 20 m, the cloud at reach 0.33, 0.75 and 1.5 body lengths,
+//!   the mobile tank at reach 0.75, 1.5 and 2.5, drag;
+//! * `dt`: 0.5 and 2 ms, each with liquidfun's per-step rules and with the dt-consistent
+//!   scaling (`TimeScaling::PAPER`; at 1 ms both are the reference fluid, bit for bit) —
+//!   Swimmer B and the gaits in the cloud, the gaits also in the 20 m tank;
+//! * `radius`: r = 0.1 and 0.15 m (0.125 is the reference) — B and the gaits in the cloud,
+//!   the gaits also in the tank. Stride, particle mass and velocity limit follow from the
+//!   diameter as in liquidfun; nothing else is changed (so the fluid's stiffness in physical
+//!   time, ∝ d/dt², changes with the radius too: that is part of what is measured).
+//!
+//! Per configuration: wall time per simulated second (mean over its runs, each run on one
+//! worker of a `--threads` pool, so concurrent runs share the machine), the forward speed of
+//! the synchronous gait and the turning rate of the 90° right-lead gait (open loop, from rest,
+//! rates after the 0.7 s unactuated start) and their errors against the reference's, and the
+//! mean distance between Swimmer B's endpoints and the reference's over the same `--starts`
+//! starts (the paper's 16 m square, seed 1). B needs the whole start square inside the
+//! water, so the 10 and 14 m tanks run the gaits only.
+//!
+//! Output: `OUT/<config>/` per configuration (B runs via `shoal::runner::run_set`, gait
+//! results as JSON: an interrupted sweep resumes where it stopped), `OUT/speed_vs_error.md`
+//! and `OUT/speed_vs_error.png` (error against cost, Pareto front marked). Configurations that
+//! fail (unstable, non-finite) are listed as FAILED rows with the error.
+
+use clap::Parser;
+use serde::{Deserialize, Serialize};
+use shoal::env::{
+    DragDef, EnvironmentDef, MobileTankDef, ParticleCloudDef, Scenario, StepSettings, TankDef,
+};
+use shoal::experiments::{gait_rates, open_loop_gait};
+use shoal::particles::{ParticleSystemDef, TimeScaling};
+use shoal::render::font::{draw_text, text_height, Align};
+use shoal::render::{save_png, Pixmap, Rgba};
+use shoal::runner::{run_set, SetOptions, SetSummary};
+use shoal::swimmers::StrokeShape;
+use std::collections::BTreeMap;
+use std::f32::consts::FRAC_PI_2;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser, Debug)]
+struct Args {
+    /// Output folder.
+    #[arg(long, default_value = "out/speed_vs_error")]
+    out: PathBuf,
+    /// Swimmer B starts per configuration (the first N of the paper's 40).
+    #[arg(long, default_value_t = 40)]
+    starts: usize,
+    /// Simulated time of each Swimmer B run, s.
+    #[arg(long, default_value_t = 90.0)]
+    b_duration: f64,
+    /// Simulated time of each gait run, s (rates over the time after 0.7 s).
+    #[arg(long, default_value_t = 5.0)]
+    gait_duration: f64,
+    /// Run only this sweep (env, dt or radius); the reference is always run.
+    #[arg(long)]
+    only: Option<String>,
+    /// An existing `shoal run` output folder of scenarios/tank_swimmer_b.ron with the same
+    /// starts and duration, used as the reference B set instead of running it.
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// Worker threads (runs in parallel).
+    #[arg(long, default_value_t = 2)]
+    threads: usize,
+}
+
+/// Where the water is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    /// Walled tank of this side, m.
+    Tank(f32),
+    /// Particle cloud of this reach, body lengths.
+    Cloud(f32),
+    /// Mobile tank of this reach, body lengths.
+    Mobile(f32),
+    Drag,
+}
+
+/// One configuration.
+#[derive(Clone, Debug, PartialEq)]
+struct Config {
+    sweep: &'static str,
+    kind: Kind,
+    /// Time step, s.
+    dt: f32,
+    /// dt-consistent scaling of the fluid's per-step rules.
+    physical: bool,
+    /// Particle radius, m.
+    radius: f32,
+    /// Run Swimmer B's set.
+    b: bool,
+    /// Run the two gaits.
+    gaits: bool,
+}
+
+const REFERENCE: Config = Config {
+    sweep: "reference",
+    kind: Kind::Tank(20.0),
+    dt: 0.001,
+    physical: false,
+    radius: 0.125,
+    b: true,
+    gaits: true,
+};
+
+impl Config {
+    /// Folder name; also the identity used to merge the same configuration of two sweeps.
+    fn key(&self) -> String {
+        let env = match self.kind {
+            Kind::Tank(s) => format!("tank{s}m"),
+            Kind::Cloud(r) => format!("cloud_reach{r}"),
+            Kind::Mobile(r) => format!("mobile_reach{r}"),
+            Kind::Drag => "drag".into(),
+        };
+        let rule = if self.physical { "physical" } else { "perstep" };
+        format!("{env}_dt{}ms_{rule}_r{}", self.dt * 1e3, self.radius)
+    }
+
+    fn label(&self) -> String {
+        let env = match self.kind {
+            Kind::Tank(s) => format!("tank {s} m"),
+            Kind::Cloud(r) => format!("cloud, reach {r}"),
+            Kind::Mobile(r) => format!("mobile tank, reach {r}"),
+            Kind::Drag => "drag".into(),
+        };
+        let mut s = env;
+        if self.kind != Kind::Drag {
+            let rule = if self.physical {
+                "dt-consistent"
+            } else {
+                "per-step"
+            };
+            let _ = write!(s, ", dt {} ms {rule}, r {} m", self.dt * 1e3, self.radius);
+        }
+        s
+    }
+
+    fn water(&self) -> ParticleSystemDef {
+        ParticleSystemDef {
+            radius: self.radius,
+            time_scaling: if self.physical {
+                TimeScaling::PAPER
+            } else {
+                TimeScaling::PerStep
+            },
+            ..TankDef::default().water
+        }
+    }
+
+    fn environment(&self) -> EnvironmentDef {
+        let water = self.water();
+        match self.kind {
+            Kind::Tank(side) => EnvironmentDef::Tank(TankDef {
+                side,
+                water,
+                ..TankDef::default()
+            }),
+            Kind::Cloud(reach) => EnvironmentDef::Cloud(ParticleCloudDef {
+                reach_body_lengths: reach,
+                water,
+                ..ParticleCloudDef::default()
+            }),
+            Kind::Mobile(reach) => EnvironmentDef::MobileTank(MobileTankDef {
+                reach_body_lengths: reach,
+                water,
+                ..MobileTankDef::default()
+            }),
+            Kind::Drag => EnvironmentDef::Drag(DragDef::default()),
+        }
+    }
+
+    fn settings(&self) -> StepSettings {
+        StepSettings {
+            dt: self.dt,
+            ..StepSettings::default()
+        }
+    }
+}
+
+fn sweeps() -> Vec<Config> {
+    let base = |sweep, kind, b| Config {
+        sweep,
+        kind,
+        b,
+        ..REFERENCE
+    };
+    let mut v = Vec::new();
+    for side in [10.0, 14.0] {
+        v.push(base("env", Kind::Tank(side), false));
+    }
+    for reach in [0.33, 0.75, 1.5] {
+        v.push(base("env", Kind::Cloud(reach), true));
+    }
+    for reach in [0.75, 1.5, 2.5] {
+        v.push(base("env", Kind::Mobile(reach), true));
+    }
+    v.push(base("env", Kind::Drag, true));
+    for (kind, b) in [(Kind::Cloud(0.33), true), (Kind::Tank(20.0), false)] {
+        for dt in [0.0005, 0.002] {
+            for physical in [false, true] {
+                v.push(Config {
+                    dt,
+                    physical,
+                    ..base("dt", kind, b)
+                });
+            }
+        }
+    }
+    for (kind, b) in [(Kind::Cloud(0.33), true), (Kind::Tank(20.0), false)] {
+        for radius in [0.1, 0.15] {
+            v.push(Config {
+                radius,
+                ..base("radius", kind, b)
+            });
+        }
+    }
+    v
+}
+
+/// One gait's outcome, kept as `OUT/<config>/gait_<name>.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+enum GaitOutcome {
+    Done {
+        forward_speed: f32,
+        turning_rate: f32,
+        wall_s: f64,
+        simulated_s: f64,
+    },
+    Failed(String),
+}
+
+/// The two gaits: synchronous forward stroke, and the right side leading by 90°.
+const GAITS: [(&str, f32, f32); 2] = [("forward", 0.0, 0.0), ("right_lead", 0.0, FRAC_PI_2)];
+
+fn run_gaits(config: &Config, dir: &Path, args: &Args) -> Result<Vec<GaitOutcome>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.max(1))
+        .build()
+        .map_err(|e| e.to_string())?;
+    let outcomes: Vec<GaitOutcome> = pool.install(|| {
+        use rayon::prelude::*;
+        GAITS
+            .par_iter()
+            .map(|&(name, left, right)| {
+                let path = dir.join(format!("gait_{name}.json"));
+                let meta = format!("{}", args.gait_duration);
+                if let Ok(text) = std::fs::read_to_string(&path) {
+                    if let Ok((d, o)) = serde_json::from_str::<(String, GaitOutcome)>(&text) {
+                        if d == meta {
+                            return o;
+                        }
+                    }
+                }
+                let spec = open_loop_gait(left, right, 90.0, StrokeShape::Sine);
+                let outcome = match config.environment().build().and_then(|env| {
+                    gait_rates(&spec, env, config.settings(), args.gait_duration, 0.7)
+                }) {
+                    Ok((summary, forward_speed, turning_rate)) => GaitOutcome::Done {
+                        forward_speed,
+                        turning_rate,
+                        wall_s: summary.wall_s,
+                        simulated_s: summary.simulated_s,
+                    },
+                    Err(e) => GaitOutcome::Failed(e.to_string()),
+                };
+                let text = serde_json::to_string(&(meta, &outcome)).expect("serialisable");
+                if let Err(e) = shoal::runner::write_atomic(&path, &text) {
+                    eprintln!("{}: {e}", path.display());
+                }
+                outcome
+            })
+            .collect()
+    });
+    Ok(outcomes)
+}
+
+/// The base scenario of every B set: scenarios/tank_swimmer_b.ron with `args`' starts and
+/// duration.
+fn base_scenario(args: &Args) -> Result<Scenario, Box<dyn std::error::Error>> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/tank_swimmer_b.ron");
+    let mut s = Scenario::load(path)?.with_runs(args.starts)?;
+    s.duration = args.b_duration;
+    Ok(s)
+}
+
+fn run_b(config: &Config, dir: &Path, args: &Args) -> Result<SetSummary, String> {
+    let mut scenario = base_scenario(args).map_err(|e| e.to_string())?;
+    scenario.environment = config.environment();
+    scenario.step = config.settings();
+    scenario.description = format!("speed_vs_error: Swimmer B, {}", config.label());
+    let options = SetOptions {
+        threads: args.threads,
+        progress: true,
+    };
+    let report = run_set(&scenario, dir, options).map_err(|e| e.to_string())?;
+    report.summary.ok_or_else(|| "no summary".to_string())
+}
+
+/// The reference B set from `--reference DIR`, checked against the sweep's starts and
+/// duration.
+fn load_reference(dir: &Path, args: &Args) -> Result<SetSummary, String> {
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut summary: SetSummary =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let starts = base_scenario(args).map_err(|e| e.to_string())?.starts();
+    summary.runs.retain(|r| r.index < args.starts);
+    for r in &summary.runs {
+        let s = &starts[r.index];
+        if (r.start.center - s.center).length() > 1e-4 || (r.start.heading - s.heading).abs() > 1e-4
+        {
+            return Err(format!(
+                "{}: run {} has another start",
+                dir.display(),
+                r.index
+            ));
+        }
+        if (r.summary.simulated_s - args.b_duration).abs() > 1e-6 {
+            return Err(format!(
+                "{}: run {} lasted {} s, not --b-duration {}",
+                dir.display(),
+                r.index,
+                r.summary.simulated_s,
+                args.b_duration
+            ));
+        }
+    }
+    if summary.runs.len() < args.starts {
+        return Err(format!(
+            "{}: {} of {} runs finished",
+            dir.display(),
+            summary.runs.len(),
+            args.starts
+        ));
+    }
+    Ok(summary)
+}
+
+/// What one configuration gave.
+#[derive(Clone, Debug, Default)]
+struct Row {
+    label: String,
+    sweeps: Vec<&'static str>,
+    /// Wall seconds per simulated second.
+    cost: Option<f64>,
+    forward: Option<f32>,
+    turning: Option<f32>,
+    /// Endpoints of Swimmer B by run index.
+    endpoints: BTreeMap<usize, glam::Vec2>,
+    failures: Vec<String>,
+}
+
+fn evaluate(config: &Config, args: &Args, reference_b: Option<&Path>) -> Row {
+    let dir = args.out.join(config.key());
+    let mut row = Row {
+        label: config.label(),
+        sweeps: vec![config.sweep],
+        ..Row::default()
+    };
+    let (mut wall, mut sim) = (0.0, 0.0);
+    if config.gaits {
+        match run_gaits(config, &dir, args) {
+            Ok(outcomes) => {
+                for (o, (name, ..)) in outcomes.iter().zip(GAITS) {
+                    match o {
+                        GaitOutcome::Done {
+                            forward_speed,
+                            turning_rate,
+                            wall_s,
+                            simulated_s,
+                        } => {
+                            if name == "forward" {
+                                row.forward = Some(*forward_speed);
+                            } else {
+                                row.turning = Some(*turning_rate);
+                            }
+                            wall += wall_s;
+                            sim += simulated_s;
+                        }
+                        GaitOutcome::Failed(e) => row.failures.push(format!("gait {name}: {e}")),
+                    }
+                }
+            }
+            Err(e) => row.failures.push(format!("gaits: {e}")),
+        }
+    }
+    if config.b {
+        let set = match reference_b {
+            Some(d) => load_reference(d, args),
+            None => run_b(config, &dir.join("b"), args),
+        };
+        match set {
+            Ok(s) => {
+                for r in &s.runs {
+                    row.endpoints.insert(r.index, r.summary.final_center);
+                    if reference_b.is_none() {
+                        wall += r.summary.wall_s;
+                        sim += r.summary.simulated_s;
+                    }
+                }
+            }
+            Err(e) => row.failures.push(format!("Swimmer B: {e}")),
+        }
+    }
+    if sim > 0.0 {
+        row.cost = Some(wall / sim);
+    }
+    row
+}
+
+/// Mean distance between matching endpoints, m, and how many matched.
+fn endpoint_error(row: &Row, reference: &Row) -> Option<(f64, usize)> {
+    let d: Vec<f64> = row
+        .endpoints
+        .iter()
+        .filter_map(|(i, p)| {
+            reference
+                .endpoints
+                .get(i)
+                .map(|q| (*p - *q).length() as f64)
+        })
+        .collect();
+    (!d.is_empty()).then(|| (d.iter().sum::<f64>() / d.len() as f64, d.len()))
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    if let Some(only) = &args.only {
+        if !["env", "dt", "radius"].contains(&only.as_str()) {
+            return Err(format!("--only {only}: expected env, dt or radius").into());
+        }
+    }
+    std::fs::create_dir_all(&args.out)?;
+    // The configurations, merged when two sweeps hold the same one.
+    let mut configs: Vec<Config> = vec![REFERENCE];
+    let mut sweeps_of: Vec<Vec<&'static str>> = vec![vec!["reference"]];
+    for c in sweeps() {
+        if args.only.as_deref().is_some_and(|o| o != c.sweep) {
+            continue;
+        }
+        match configs.iter().position(|k| k.key() == c.key()) {
+            Some(i) => {
+                configs[i].b |= c.b;
+                configs[i].gaits |= c.gaits;
+                sweeps_of[i].push(c.sweep);
+            }
+            None => {
+                configs.push(c.clone());
+                sweeps_of.push(vec![c.sweep]);
+            }
+        }
+    }
+    let mut rows = Vec::new();
+    for (i, (config, sweeps)) in configs.iter().zip(&sweeps_of).enumerate() {
+        eprintln!("[{}/{}] {}", i + 1, configs.len(), config.label());
+        let reference_b = (i == 0).then_some(args.reference.as_deref()).flatten();
+        let mut row = evaluate(config, &args, reference_b);
+        row.sweeps = sweeps.clone();
+        for f in &row.failures {
+            eprintln!("  FAILED {f}");
+        }
+        rows.push((config.clone(), row));
+    }
+    let table = markdown(&rows, &args);
+    println!("{table}");
+    std::fs::write(args.out.join("speed_vs_error.md"), &table)?;
+    let png = args.out.join("speed_vs_error.png");
+    save_png(&chart(&rows), &png)?;
+    eprintln!(
+        "wrote {} and {}",
+        args.out.join("speed_vs_error.md").display(),
+        png.display()
+    );
+    Ok(())
+}
+
+/// Cost and errors of every row against the reference (row 0): (cost, B endpoint error,
+/// |forward speed error|, |turning rate error|).
+type Scores = (Option<f64>, Option<f64>, Option<f64>, Option<f64>);
+
+fn scores(rows: &[(Config, Row)]) -> Vec<Scores> {
+    let reference = &rows[0].1;
+    rows.iter()
+        .map(|(_, r)| {
+            let b = endpoint_error(r, reference).map(|(e, _)| e);
+            let fwd = r
+                .forward
+                .zip(reference.forward)
+                .map(|(a, b)| (a - b).abs() as f64);
+            let turn = r
+                .turning
+                .zip(reference.turning)
+                .map(|(a, b)| (a - b).abs() as f64);
+            (r.cost, b, fwd, turn)
+        })
+        .collect()
+}
+
+fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Speed against error\n\nReference: row 1 (the 20 m tank, dt 1 ms, liquidfun's per-step rules, r 0.125 m){}.\n\
+         Swimmer B: {} starts of scenarios/tank_swimmer_b.ron (seed 1), {} s; gaits: {} s from rest, rates after 0.7 s.\n\
+         Cost: wall seconds per simulated second, mean over the configuration's runs, {} runs at a time.\n\
+         Errors: |value − reference value|; B: mean distance between endpoints of the same start.\n\
+         The dt and radius sweeps run Swimmer B in the cloud (reach 0.33) and the gaits in the cloud and in the 20 m tank; the 10 and 14 m tanks run the gaits only.\n",
+        args.reference
+            .as_ref()
+            .map_or(String::new(), |d| format!("; its B set from {}", d.display())),
+        args.starts,
+        args.b_duration,
+        args.gait_duration,
+        args.threads,
+    );
+    s += "| # | sweep | configuration | cost (s/s) | forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |\n";
+    s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    let sc = scores(rows);
+    for (i, ((_, r), (cost, b, fwd, turn))) in rows.iter().zip(&sc).enumerate() {
+        let status = if r.failures.is_empty() {
+            "ok".to_string()
+        } else {
+            format!("FAILED: {}", r.failures.join("; ").replace('|', "/"))
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            i + 1,
+            r.sweeps.join(", "),
+            r.label,
+            fmt_opt(*cost, 3),
+            fmt_opt(r.forward.map(f64::from), 3),
+            fmt_opt(*fwd, 3),
+            fmt_opt(r.turning.map(f64::from), 3),
+            fmt_opt(*turn, 3),
+            fmt_opt(*b, 2),
+            if r.endpoints.is_empty() {
+                "—".into()
+            } else {
+                r.endpoints.len().to_string()
+            },
+            status
+        );
+    }
+    let front = pareto(&sc, |x| x.1);
+    let _ = writeln!(
+        s,
+        "\nPareto front (cost against B endpoint error): rows {}.",
+        front
+            .iter()
+            .map(|i| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let front = pareto(&sc, |x| x.2);
+    let _ = writeln!(
+        s,
+        "Pareto front (cost against forward-speed error): rows {}.",
+        front
+            .iter()
+            .map(|i| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    s
+}
+
+/// Rows no other row beats in both cost and `error` (lower is better), by increasing cost.
+fn pareto(sc: &[Scores], error: impl Fn(&Scores) -> Option<f64>) -> Vec<usize> {
+    let pts: Vec<(usize, f64, f64)> = sc
+        .iter()
+        .enumerate()
+        .filter_map(|(i, x)| Some((i, x.0?, error(x)?)))
+        .collect();
+    let mut front: Vec<(usize, f64, f64)> = pts
+        .iter()
+        .copied()
+        .filter(|&(i, c, e)| {
+            !pts.iter()
+                .any(|&(j, c2, e2)| j != i && c2 <= c && e2 <= e && (c2 < c || e2 < e))
+        })
+        .collect();
+    front.sort_by(|a, b| a.1.total_cmp(&b.1));
+    front.into_iter().map(|p| p.0).collect()
+}
+
+// ----- the chart: two panels (B endpoint error, forward-speed error) against log cost -----
+
+const W: u32 = 1200;
+const H: u32 = 520;
+
+fn put(p: &mut Pixmap, x: i32, y: i32, c: Rgba) {
+    if x >= 0 && y >= 0 && (x as u32) < p.width() && (y as u32) < p.height() {
+        let i = 4 * (y as usize * p.width() as usize + x as usize);
+        p.data_mut()[i..i + 4].copy_from_slice(&[c.r, c.g, c.b, 255]);
+    }
+}
+
+fn line(p: &mut Pixmap, a: (f32, f32), b: (f32, f32), c: Rgba, width: i32) {
+    let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as i32).max(1);
+    for k in 0..=n {
+        let t = k as f32 / n as f32;
+        let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        for dx in 0..width {
+            for dy in 0..width {
+                put(p, x as i32 + dx - width / 2, y as i32 + dy - width / 2, c);
+            }
+        }
+    }
+}
+
+fn dot(p: &mut Pixmap, x: f32, y: f32, r: i32, c: Rgba, filled: bool) {
+    for dx in -r..=r {
+        for dy in -r..=r {
+            let d2 = dx * dx + dy * dy;
+            if d2 <= r * r && (filled || d2 >= (r - 2) * (r - 2)) {
+                put(p, x as i32 + dx, y as i32 + dy, c);
+            }
+        }
+    }
+}
+
+fn chart(rows: &[(Config, Row)]) -> Pixmap {
+    let mut p = Pixmap::new(W, H).expect("size");
+    p.data_mut().fill(255);
+    let sc = scores(rows);
+    panel(&mut p, 0, &sc, |x| x.1, "Swimmer B endpoint error (m)");
+    panel(&mut p, W / 2, &sc, |x| x.2, "forward-speed error (m/s)");
+    p
+}
+
+fn panel(
+    p: &mut Pixmap,
+    x0: u32,
+    sc: &[Scores],
+    error: impl Fn(&Scores) -> Option<f64> + Copy,
+    title: &str,
+) {
+    let black = Rgba::BLACK;
+    let grey = Rgba::rgb(200, 200, 200);
+    let (left, right, top, bottom) = (
+        x0 as f32 + 70.0,
+        (x0 + W / 2) as f32 - 20.0,
+        40.0,
+        H as f32 - 60.0,
+    );
+    let pts: Vec<(usize, f64, f64)> = sc
+        .iter()
+        .enumerate()
+        .filter_map(|(i, x)| Some((i, x.0?, error(x)?)))
+        .collect();
+    draw_text(
+        p,
+        title,
+        (left + right) / 2.0,
+        10.0,
+        Align::Center,
+        2,
+        black,
+    );
+    draw_text(
+        p,
+        "wall s per simulated s (log)",
+        (left + right) / 2.0,
+        H as f32 - 25.0,
+        Align::Center,
+        2,
+        black,
+    );
+    line(p, (left, bottom), (right, bottom), black, 2);
+    line(p, (left, bottom), (left, top), black, 2);
+    if pts.is_empty() {
+        draw_text(
+            p,
+            "no data",
+            (left + right) / 2.0,
+            (top + bottom) / 2.0,
+            Align::Center,
+            2,
+            black,
+        );
+        return;
+    }
+    let lo = pts
+        .iter()
+        .map(|q| q.1)
+        .fold(f64::MAX, f64::min)
+        .max(1e-6)
+        .log10()
+        .floor();
+    let hi = pts
+        .iter()
+        .map(|q| q.1)
+        .fold(f64::MIN, f64::max)
+        .max(1e-6)
+        .log10()
+        .ceil()
+        .max(lo + 1.0);
+    let emax = pts.iter().map(|q| q.2).fold(0.0, f64::max).max(1e-9) * 1.1;
+    let px = |c: f64| left + ((c.max(1e-6).log10() - lo) / (hi - lo)) as f32 * (right - left);
+    let py = |e: f64| bottom - (e / emax) as f32 * (bottom - top);
+    let mut decade = lo;
+    while decade <= hi {
+        let x = px(10f64.powf(decade));
+        line(p, (x, bottom), (x, top), grey, 1);
+        draw_text(
+            p,
+            &format!("1e{decade}"),
+            x,
+            bottom + 6.0,
+            Align::Center,
+            1,
+            black,
+        );
+        decade += 1.0;
+    }
+    for k in 0..=4 {
+        let e = emax * k as f64 / 4.0;
+        let y = py(e);
+        line(p, (left, y), (left - 5.0, y), black, 1);
+        let h = text_height(1) as f32;
+        draw_text(
+            p,
+            &format!("{e:.2}"),
+            left - 8.0,
+            y - h / 2.0,
+            Align::Right,
+            1,
+            black,
+        );
+    }
+    let front = pareto(sc, error);
+    let red = Rgba::rgb(200, 30, 30);
+    for w in front.windows(2) {
+        let (a, b) = (&sc[w[0]], &sc[w[1]]);
+        line(
+            p,
+            (px(a.0.unwrap()), py(error(a).unwrap())),
+            (px(b.0.unwrap()), py(error(b).unwrap())),
+            red,
+            2,
+        );
+    }
+    for &(i, c, e) in &pts {
+        let on = front.contains(&i);
+        let colour = if on { red } else { Rgba::rgb(40, 70, 160) };
+        dot(p, px(c), py(e), 5, colour, on);
+        draw_text(
+            p,
+            &(i + 1).to_string(),
+            px(c) + 7.0,
+            py(e) - 12.0,
+            Align::Left,
+            1,
+            black,
+        );
+    }
+}
