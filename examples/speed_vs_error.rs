@@ -9,12 +9,17 @@
 //! * `env`: the tank at 10, 14 and 20 m, the cloud at reach 0.33, 0.75 and 1.5 body lengths,
 //!   the mobile tank at reach 0.75, 1.5 and 2.5, drag;
 //! * `dt`: 0.5 and 2 ms, each with liquidfun's per-step rules and with the dt-consistent
-//!   scaling (`TimeScaling::PAPER`; at 1 ms both are the reference fluid, bit for bit) —
-//!   Swimmer B and the gaits in the cloud, the gaits also in the 20 m tank;
+//!   scaling (`TimeScaling::PAPER`; at 1 ms both are the reference fluid, bit for bit; at 2 ms
+//!   the scaling refuses the step, the reference fluid being unstable there — a FAILED row),
+//!   and 2 ms with the fluid in two 1 ms particle sub-steps — Swimmer B and the gaits in the
+//!   cloud, the gaits also in the 20 m tank;
 //! * `radius`: r = 0.1 and 0.15 m (0.125 is the reference) — B and the gaits in the cloud,
 //!   the gaits also in the tank. Stride, particle mass and velocity limit follow from the
 //!   diameter as in liquidfun; nothing else is changed (so the fluid's stiffness in physical
-//!   time, ∝ d/dt², changes with the radius too: that is part of what is measured).
+//!   time, ∝ d/dt², changes with the radius too: that is part of what is measured);
+//! * `floor`: the default cloud in liquidfun's contact order — the same fluid as the default
+//!   (parallel) cloud up to float rounding, so its differences from that cloud are the chaos
+//!   floor below which no error means anything (reported under the table).
 //!
 //! Per configuration: wall time per simulated second (mean over its runs, each run on one
 //! worker of a `--threads` pool, so concurrent runs share the machine), the forward speed of
@@ -35,7 +40,7 @@ use shoal::env::{
     DragDef, EnvironmentDef, MobileTankDef, ParticleCloudDef, Scenario, StepSettings, TankDef,
 };
 use shoal::experiments::{gait_rates, open_loop_gait};
-use shoal::particles::{ParticleSystemDef, TimeScaling};
+use shoal::particles::{ParticleSystemDef, SolverMode, TimeScaling};
 use shoal::render::font::{draw_text, text_height, Align};
 use shoal::render::{save_png, Pixmap, Rgba};
 use shoal::runner::{run_set, SetOptions, SetSummary};
@@ -59,7 +64,7 @@ struct Args {
     /// Simulated time of each gait run, s (rates over the time after 0.7 s).
     #[arg(long, default_value_t = 5.0)]
     gait_duration: f64,
-    /// Run only this sweep (env, dt or radius); the reference is always run.
+    /// Run only this sweep (env, dt, radius or floor); the reference is always run.
     #[arg(long)]
     only: Option<String>,
     /// An existing `shoal run` output folder of scenarios/tank_swimmer_b.ron with the same
@@ -92,8 +97,13 @@ struct Config {
     dt: f32,
     /// dt-consistent scaling of the fluid's per-step rules.
     physical: bool,
+    /// Particle sub-steps per step (`ParticleSystemDef.iterations`).
+    sub_steps: u32,
     /// Particle radius, m.
     radius: f32,
+    /// liquidfun's sequential contact order instead of the parallel solver: the same fluid
+    /// with other float rounding, which measures how far chaos alone spreads the results.
+    liquidfun_order: bool,
     /// Run Swimmer B's set.
     b: bool,
     /// Run the two gaits.
@@ -105,7 +115,9 @@ const REFERENCE: Config = Config {
     kind: Kind::Tank(20.0),
     dt: 0.001,
     physical: false,
+    sub_steps: 1,
     radius: 0.125,
+    liquidfun_order: false,
     b: true,
     gaits: true,
 };
@@ -138,6 +150,12 @@ impl Config {
                 "per-step"
             };
             let _ = write!(s, ", dt {} ms {rule}, r {} m", self.dt * 1e3, self.radius);
+            if self.sub_steps > 1 {
+                let _ = write!(s, ", {} particle sub-steps", self.sub_steps);
+            }
+            if self.liquidfun_order {
+                s += ", liquidfun order";
+            }
         }
         s
     }
@@ -145,6 +163,12 @@ impl Config {
     fn water(&self) -> ParticleSystemDef {
         ParticleSystemDef {
             radius: self.radius,
+            iterations: self.sub_steps,
+            mode: if self.liquidfun_order {
+                SolverMode::LiquidfunOrder
+            } else {
+                SolverMode::Parallel
+            },
             time_scaling: if self.physical {
                 TimeScaling::PAPER
             } else {
@@ -212,6 +236,12 @@ fn sweeps() -> Vec<Config> {
                 });
             }
         }
+        // The rigid bodies at 2 ms, the fluid in two 1 ms sub-steps: the reference fluid.
+        v.push(Config {
+            dt: 0.002,
+            sub_steps: 2,
+            ..base("dt", kind, b)
+        });
     }
     for (kind, b) in [(Kind::Cloud(0.33), true), (Kind::Tank(20.0), false)] {
         for radius in [0.1, 0.15] {
@@ -221,6 +251,10 @@ fn sweeps() -> Vec<Config> {
             });
         }
     }
+    v.push(Config {
+        liquidfun_order: true,
+        ..base("floor", Kind::Cloud(0.33), true)
+    });
     v
 }
 
@@ -438,8 +472,8 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     if let Some(only) = &args.only {
-        if !["env", "dt", "radius"].contains(&only.as_str()) {
-            return Err(format!("--only {only}: expected env, dt or radius").into());
+        if !["env", "dt", "radius", "floor"].contains(&only.as_str()) {
+            return Err(format!("--only {only}: expected env, dt, radius or floor").into());
         }
     }
     std::fs::create_dir_all(&args.out)?;
@@ -552,6 +586,30 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
                 r.endpoints.len().to_string()
             },
             status
+        );
+    }
+    let cloud_key = Config {
+        kind: Kind::Cloud(0.33),
+        ..REFERENCE
+    }
+    .key();
+    let cloud = rows.iter().position(|(c, _)| c.key() == cloud_key);
+    let floor = rows.iter().position(|(c, _)| c.sweep == "floor");
+    if let (Some(a), Some(b)) = (cloud, floor) {
+        let (ra, rb) = (&rows[a].1, &rows[b].1);
+        let diff = |x: Option<f32>, y: Option<f32>| {
+            fmt_opt(x.zip(y).map(|(x, y)| (x - y).abs() as f64), 3)
+        };
+        let _ = writeln!(
+            s,
+            "\nChaos floor (rows {} and {}: the same cloud fluid, parallel vs liquidfun contact order, i.e. float rounding only): \
+             B endpoints {} m apart on average, forward speeds {} m/s, turning rates {} rad/s. \
+             Errors of this size are not distinguishable from the reference.",
+            a + 1,
+            b + 1,
+            fmt_opt(endpoint_error(ra, rb).map(|e| e.0), 2),
+            diff(ra.forward, rb.forward),
+            diff(ra.turning, rb.turning),
         );
     }
     let front = pareto(&sc, |x| x.1);

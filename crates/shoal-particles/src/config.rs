@@ -125,8 +125,6 @@ pub(crate) struct StepConsts {
     pub max_pressure: f32,
     pub velocity_per_pressure: f32,
     pub linear_damping: f32,
-    /// Cap on `linear_damping · w` (infinite unless a coarse step is time-scaled).
-    pub linear_damping_cap: f32,
     pub quadratic_damping: f32,
     pub particle_mass: f32,
     pub particle_inv_mass: f32,
@@ -148,16 +146,11 @@ impl StepConsts {
         let diameter = def.diameter();
         let critical_velocity = diameter * inv_dt;
         // The per-step rules' own step (liquidfun: this one; see `time_scaling`).
-        let rules = def.time_scaling.rules(dt_sub, inv_dt);
+        let rules = def.time_scaling.rules(dt_sub, inv_dt)?;
         let pressure_velocity = diameter * rules.pressure_inv_dt;
         let critical_pressure = def.density * (pressure_velocity * pressure_velocity);
         let limit_velocity = diameter * rules.limit_inv_dt;
         let critical_velocity_sq = limit_velocity * limit_velocity;
-        let linear_damping_cap = if rules.damping_cap.is_finite() {
-            def.damping_strength * rules.damping_cap
-        } else {
-            f32::INFINITY
-        };
         Ok(StepConsts {
             dt: dt_sub,
             inv_dt,
@@ -169,7 +162,6 @@ impl StepConsts {
             max_pressure: MAX_PARTICLE_PRESSURE * critical_pressure,
             velocity_per_pressure: dt_sub / (def.density * diameter),
             linear_damping: def.damping_strength * rules.damping_scale,
-            linear_damping_cap,
             quadratic_damping: 1.0 / critical_velocity,
             particle_mass: def.particle_mass(),
             particle_inv_mass: def.particle_inv_mass(),

@@ -359,7 +359,7 @@ pub(crate) fn solve_damping(
     k: &StepConsts,
     mode: SolverMode,
 ) {
-    let (lin, quad, cap) = (k.linear_damping, k.quadratic_damping, k.linear_damping_cap);
+    let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
         let a = bc.particle as usize;
         let body = &mut bodies[bc.body as usize];
@@ -367,7 +367,7 @@ pub(crate) fn solve_damping(
         let v = body.velocity_at(p) - parts.vel[a];
         let vn = v.dot(bc.normal);
         if vn < 0.0 {
-            let damping = b2_max(b2_min(lin * bc.weight, cap), b2_min(-quad * vn, 0.5));
+            let damping = b2_max(lin * bc.weight, b2_min(-quad * vn, 0.5));
             let f = damping * bc.mass * vn * bc.normal;
             parts.vel[a] += k.particle_inv_mass * f;
             body.apply_linear_impulse(-f, p);
@@ -378,7 +378,7 @@ pub(crate) fn solve_damping(
             contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
                 let vn = (*vb - *va).dot(c.normal);
                 if vn < 0.0 {
-                    let damping = b2_max(b2_min(lin * c.weight, cap), b2_min(-quad * vn, 0.5));
+                    let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
                     let f = damping * vn * c.normal;
                     *va += f;
                     *vb -= f;
@@ -392,7 +392,7 @@ pub(crate) fn solve_damping(
             let cv2 = k.critical_velocity_sq;
             let damp = |c: &Contact, va: &mut Vec2, vb: &mut Vec2| {
                 let vn = (*vb - *va).dot(c.normal);
-                let damping = b2_max(b2_min(lin * c.weight, cap), b2_min(-quad * vn, 0.5));
+                let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
                 let s = if vn < 0.0 { damping * vn } else { 0.0 };
                 let f = s * c.normal;
                 *va += f;

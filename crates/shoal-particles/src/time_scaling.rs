@@ -20,28 +20,32 @@
 //!   `ppw · w` of body contacts, and their impulses are `∝ dt` as a force's must be. Per step
 //!   this is liquidfun's kick times `s²`.
 //! * **Linear damping.** Removing the fraction `f = strength · w` per step is, in physical
-//!   time, a dashpot of rate `f / dt`; the same dashpot at another step removes `f · s`
-//!   (explicit Euler, like every other rule here): `linear_damping = strength · s`. For
-//!   `s > 1` the fraction of a close pair (`w > 1/s`) would exceed liquidfun's strongest,
-//!   `strength` at `w = 1` (for a pair: the approach velocity reversed, energy-neutral), and
-//!   beyond it an explicit dashpot amplifies; so for `s > 1` the fraction is capped at
-//!   `strength` (`linear_damping_cap`), the only place where the coarse step is not the
-//!   reference fluid. For `s ≤ 1` the cap is infinite and never acts.
+//!   time, a dashpot of rate `f / reference_dt`; the same dashpot at a step `dt` removes
+//!   `f · s` (explicit Euler, like every other rule here): `linear_damping = strength · s`.
 //! * **Quadratic damping** `min(|v_n| / v_c, 0.5)` with `v_c = d/dt` removes `|v_n| dt / d`
 //!   per step: a drag `dv_n/dt ∝ v_n² / d` that is already consistent in physical time, so its
 //!   coefficient `dt / d` is kept. Its 0.5 cap (the approach stopped in one step) is the
 //!   bound of any drag and is kept too.
-//! * **Velocity limit.** `v_c = d/dt` is also the anti-tunnelling bound: no particle moves
+//! * **Velocity limit.** `v_c = d/dt` is liquidfun's anti-tunnelling bound: no particle moves
 //!   more than a diameter per step, so no neighbour contact (range `d`) is stepped over and no
-//!   body contact is missed before the ray-cast clamp. Holding it at the reference
-//!   `d / reference_dt` for `s > 1` would break that bound (a coarse step would let particles
-//!   jump through each other); letting it grow to `d/dt` for `s < 1` would change the
-//!   reference fluid (liquidfun clips at 250 m/s at 1 ms, which the twin start reaches). So
-//!   the limit is `d / max(dt, reference_dt)`: the reference fluid's speed cap whenever it
-//!   keeps the per-step bound, the per-step bound otherwise.
+//!   body contact is missed before the ray-cast clamp. It is also part of the reference fluid:
+//!   the twin start reaches it (250 m/s at 1 ms). Letting it grow to `d/dt` at a finer step
+//!   would change that fluid, so it stays at the reference's `d / reference_dt`; since
+//!   `dt ≤ reference_dt`, that is never looser than the per-step bound `d/dt`, so tunnelling
+//!   stays excluded.
 //! * **Gravity, pending forces and the collision clamp** are already written per unit time
 //!   (`v += dt · g`, `v += dt · F/m`, a geometric clamp whose removed velocity is returned the
 //!   next step) and are not changed.
+//!
+//! **Only refinement: `dt ≤ reference_dt`.** All rules are explicit, and the reference fluid
+//! sits close to its own stability limit at its own step — which is what liquidfun's per-step
+//! rules are for: they keep the fluid at the same distance from that limit at every step.
+//! Measured in the paper's two-group 5 m tank (kinetic energy after 1.5 s; 0.02 J at 1 ms): at
+//! `s` = 1.25 the scaled fluid settles to a noisy 2 J, at `s` = 1.5 and 2 it boils at 800–1400 J
+//! with particles pinned at the velocity limit — the coarser step cannot integrate the
+//! stiffer-per-step fluid. A sub-step above `reference_dt` is therefore rejected when stepping;
+//! for a coarser world step use `iterations` (sub-steps) or a larger `reference_dt` (a softer
+//! reference fluid).
 //!
 //! At `dt = reference_dt` every constant is computed by the same float operations as
 //! liquidfun's (`s` = 1 exactly, the critical speed from the same inverse step), so results
@@ -91,24 +95,32 @@ impl TimeScaling {
     }
 
     /// The step-dependent factors for a sub-step `dt` whose inverse (as liquidfun computes it)
-    /// is `inv_dt`.
-    pub(crate) fn rules(&self, dt: f32, inv_dt: f32) -> StepRules {
+    /// is `inv_dt`. Rejects a sub-step above the reference (see the module documentation).
+    pub(crate) fn rules(&self, dt: f32, inv_dt: f32) -> ParticleResult<StepRules> {
+        let per_step = StepRules {
+            pressure_inv_dt: inv_dt,
+            limit_inv_dt: inv_dt,
+            damping_scale: 1.0,
+        };
         match *self {
-            TimeScaling::PerStep => StepRules {
-                pressure_inv_dt: inv_dt,
-                limit_inv_dt: inv_dt,
-                damping_scale: 1.0,
-                damping_cap: f32::INFINITY,
-            },
+            TimeScaling::PerStep => Ok(per_step),
+            // At the reference step the fluid *is* liquidfun's: the same constants, whatever
+            // rounding `1 / reference_dt` would give beside the sub-stepped `inv_dt`.
+            TimeScaling::Physical { reference_dt } if dt == reference_dt => Ok(per_step),
+            TimeScaling::Physical { reference_dt } if dt > reference_dt => Err(invalid(
+                "ParticleSystem::step.dt",
+                format!("{dt} s (particle sub-step), reference_dt {reference_dt} s"),
+                "with TimeScaling::Physical the sub-step must not exceed reference_dt: the \
+                 reference fluid is unstable at coarser steps; sub-step with \
+                 ParticleSystemDef.iterations or choose a larger reference_dt",
+            )),
             TimeScaling::Physical { reference_dt } => {
                 let inv_ref = 1.0 / reference_dt;
-                let s = dt / reference_dt;
-                StepRules {
+                Ok(StepRules {
                     pressure_inv_dt: inv_ref,
-                    limit_inv_dt: if inv_dt < inv_ref { inv_dt } else { inv_ref },
-                    damping_scale: s,
-                    damping_cap: if s > 1.0 { 1.0 } else { f32::INFINITY },
-                }
+                    limit_inv_dt: inv_ref,
+                    damping_scale: dt / reference_dt,
+                })
             }
         }
     }
@@ -123,8 +135,6 @@ pub(crate) struct StepRules {
     pub limit_inv_dt: f32,
     /// Factor on the linear damping strength, dimensionless.
     pub damping_scale: f32,
-    /// Cap on the linear damping fraction in units of the strength, dimensionless.
-    pub damping_cap: f32,
 }
 
 #[cfg(test)]
@@ -142,17 +152,22 @@ mod tests {
     }
 
     #[test]
-    fn coarse_and_fine_steps_keep_the_reference_pressure_and_tunnelling_bound() {
-        let fine = TimeScaling::PAPER.rules(0.0005, 2000.0);
-        // Exact: both are 1/0.001f, the limit the reference's 250 m/s.
+    fn a_finer_step_keeps_the_reference_pressure_and_speed_limit() {
+        let fine = TimeScaling::PAPER.rules(0.0005, 2000.0).unwrap();
+        // Exact: both are 1/0.001f, the limit the reference's 250 m/s (below d/dt = 500 m/s).
         assert_eq!(fine.pressure_inv_dt, 1.0 / 0.001);
         assert_eq!(fine.limit_inv_dt, 1.0 / 0.001);
         assert_eq!(fine.damping_scale, 0.5);
-        assert_eq!(fine.damping_cap, f32::INFINITY);
-        let coarse = TimeScaling::PAPER.rules(0.002, 500.0);
-        assert_eq!(coarse.limit_inv_dt, 500.0, "one diameter per step");
-        assert_eq!(coarse.damping_scale, 2.0);
-        assert_eq!(coarse.damping_cap, 1.0);
+    }
+
+    #[test]
+    fn a_coarser_step_is_rejected_naming_the_step() {
+        let err = TimeScaling::PAPER
+            .rules(0.002, 500.0)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("step.dt") && err.contains("0.002"), "{err}");
+        assert!(TimeScaling::PerStep.rules(0.002, 500.0).is_ok());
     }
 
     #[test]

@@ -73,9 +73,12 @@ fn expanded_radius(scaling: TimeScaling, dt: f32, time: f32) -> f64 {
     (sum / n).sqrt()
 }
 
-/// Radii after 20 ms at dt = 2, 1, 0.5, 0.25 ms, and the successive differences.
+/// The reference step and three refinements, s (a coarser step is rejected with the scaling).
+const STEPS: [f32; 4] = [0.001, 0.0005, 0.00025, 0.000125];
+
+/// Radii after 20 ms at each of [`STEPS`], and the successive differences.
 fn radii(scaling: TimeScaling) -> (Vec<f64>, Vec<f64>) {
-    let r: Vec<f64> = [0.002f32, 0.001, 0.0005, 0.00025]
+    let r: Vec<f64> = STEPS
         .iter()
         .map(|&dt| expanded_radius(scaling, dt, 0.02))
         .collect();
@@ -85,12 +88,12 @@ fn radii(scaling: TimeScaling) -> (Vec<f64>, Vec<f64>) {
 
 #[test]
 fn the_scaled_fluid_converges_as_the_step_shrinks() {
-    // Measured: radii 1.927, 1.847, 1.828, 1.820 m; differences 0.080, 0.019, 0.0082 m
-    // (ratios 4.2, 2.3). Explicit Euler is first order, so each halving should at least
-    // nearly halve the difference: a ratio above 1.5 is asked of each halving, and the last
-    // difference must be below 1 % of the radius. A scaling that left any rule per-step
-    // would keep a part of the dynamics whose rate doubles at each halving, and differences
-    // that do not shrink (as below).
+    // Measured: radii 1.8469, 1.8278, 1.8197, 1.8159 m at 1, 0.5, 0.25, 0.125 ms; differences
+    // 0.0190, 0.0082, 0.0038 m (ratios 2.3, 2.15). Explicit Euler is first order, so each
+    // halving should about halve the difference: a ratio above 1.5 is asked of each halving
+    // (room for float-order changes in the solver), and the last difference must be below
+    // 0.5 % of the radius. A rule left per-step would keep a part of the dynamics whose rate
+    // doubles at each halving, and differences that do not shrink (as below).
     let (r, d) = radii(TimeScaling::PAPER);
     for w in d.windows(2) {
         assert!(
@@ -98,22 +101,21 @@ fn the_scaled_fluid_converges_as_the_step_shrinks() {
             "radii {r:?}: differences {d:?} do not shrink"
         );
     }
-    assert!(d[2] < 0.01 * r[3], "radii {r:?}: differences {d:?}");
+    assert!(d[2] < 0.005 * r[3], "radii {r:?}: differences {d:?}");
 }
 
 #[test]
 fn liquidfuns_per_step_rules_do_not_converge() {
-    // Measured: radii 1.283, 1.847, 2.995, 5.310 m; differences 0.56, 1.15, 2.32 m. The
-    // pressure kick per step does not shrink with dt, so in physical time the expansion
-    // runs about twice as fast at each halving: the differences grow (asked: each is larger
-    // than the one before), and the 2 ms and 1 ms radii are the same as the scaled ones' only
-    // at 1 ms (bit-identical there).
+    // Measured: radii 1.847, 2.995, 5.310, 9.956 m; differences 1.15, 2.32, 4.65 m. The
+    // pressure kick per step does not shrink with dt, so in physical time the expansion runs
+    // about twice as fast at each halving: asked, each difference is larger than the one
+    // before. At the reference step both rule sets are the same fluid, bit for bit.
     let (r, d) = radii(TimeScaling::PerStep);
     for w in d.windows(2) {
         assert!(w[1] > w[0], "radii {r:?}: differences {d:?} shrink");
     }
     let (scaled, _) = radii(TimeScaling::PAPER);
-    assert_eq!(r[1], scaled[1], "the 1 ms runs must be the same fluid");
+    assert_eq!(r[0], scaled[0], "the 1 ms runs must be the same fluid");
 }
 
 /// Two 1 m blocks of uncompressed water meeting head-on at 2 × 10 m/s: damping of the
@@ -139,9 +141,9 @@ fn collision_energy(scaling: TimeScaling, dt: f32, time: f32) -> f64 {
     system.kinetic_energy() / e0
 }
 
-/// Energy fractions 30 ms after release at dt = 2, 1, 0.5, 0.25 ms.
+/// Energy fractions 30 ms after release at each of [`STEPS`].
 fn collision_energies(scaling: TimeScaling) -> Vec<f64> {
-    [0.002f32, 0.001, 0.0005, 0.00025]
+    STEPS
         .iter()
         .map(|&dt| collision_energy(scaling, dt, 0.03))
         .collect()
@@ -149,27 +151,54 @@ fn collision_energies(scaling: TimeScaling) -> Vec<f64> {
 
 #[test]
 fn a_collision_dissipates_the_same_energy_at_any_step_when_scaled() {
-    // Measured, scaled: 0.326, 0.395, 0.422, 0.432 of the initial energy left; differences
-    // 0.068, 0.027, 0.010 (ratios 2.5, 2.6; 0.0047 at 0.125 ms, ratio 2.2): first order.
-    // Asked: each halving shrinks the difference by more than 1.5, and the last is below 0.02
+    // Measured, scaled: 0.3948, 0.4218, 0.4322, 0.4369 of the initial energy left at 1, 0.5,
+    // 0.25, 0.125 ms; differences 0.0270, 0.0104, 0.0047 (ratios 2.6, 2.2): first order.
+    // Asked: each halving shrinks the difference by more than 1.5, and the last is below 0.01
     // (twice the measured, for float-order changes in the solver).
-    // Per step: 0.578, 0.395, 0.228, 0.125 — the linear damping rate doubles with each
-    // halving, so the collision ends ever more damped (0.039 at 0.125 ms) and heads for a
-    // fully damped fluid instead of the reference; asked: at 0.25 ms it is off the scaled
-    // value by more than ten times the scaled fluid's last difference.
+    // Per step: 0.395, 0.228, 0.125, 0.039 — the linear damping rate doubles with each
+    // halving, so the collision ends ever more damped and heads for a fully damped fluid
+    // instead of the reference's; asked: at 0.125 ms it is off the scaled value by more than
+    // ten times the scaled fluid's last difference.
     let scaled = collision_energies(TimeScaling::PAPER);
     let d: Vec<f64> = scaled.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     for w in d.windows(2) {
         assert!(w[1] * 1.5 < w[0], "energies {scaled:?}: differences {d:?}");
     }
-    assert!(d[2] < 0.02, "energies {scaled:?}: differences {d:?}");
+    assert!(d[2] < 0.01, "energies {scaled:?}: differences {d:?}");
     let per_step = collision_energies(TimeScaling::PerStep);
     assert_eq!(
-        per_step[1], scaled[1],
+        per_step[0], scaled[0],
         "the 1 ms runs must be the same fluid"
     );
     assert!(
         (per_step[3] - scaled[3]).abs() > 10.0 * d[2],
         "per step {per_step:?} vs scaled {scaled:?}"
     );
+}
+
+#[test]
+fn a_step_coarser_than_the_reference_is_refused_when_scaled() {
+    // The reference fluid is unstable at coarser steps (see time_scaling's documentation), so
+    // the step is refused with an error naming it, while liquidfun's rules accept it; a
+    // coarse world step sub-stepped down to the reference is fine.
+    let def = scenes::paper_def(Vec2::ZERO, SolverMode::LiquidfunOrder);
+    let mut bodies = FluidBodies::new();
+    let block = ParticleGroupDef::new(PolygonShape::new_box(0.5, 0.5).unwrap(), Vec2::ZERO);
+    let mut scaled = ParticleSystem::new(with_scaling(def.clone(), TimeScaling::PAPER)).unwrap();
+    scaled.create_group(&block).unwrap();
+    let err = scaled.step(0.002, &mut bodies).unwrap_err().to_string();
+    assert!(
+        err.contains("step.dt") && err.contains("reference_dt"),
+        "{err}"
+    );
+    let sub_stepped = ParticleSystemDef {
+        iterations: 2,
+        ..with_scaling(def.clone(), TimeScaling::PAPER)
+    };
+    let mut sub = ParticleSystem::new(sub_stepped).unwrap();
+    sub.create_group(&block).unwrap();
+    assert!(sub.step(0.002, &mut bodies).is_ok());
+    let mut per_step = ParticleSystem::new(def).unwrap();
+    per_step.create_group(&block).unwrap();
+    assert!(per_step.step(0.002, &mut bodies).is_ok());
 }
