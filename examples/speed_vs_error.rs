@@ -44,8 +44,8 @@ use shoal::particles::{ParticleSystemDef, SolverMode, TimeScaling};
 use shoal::render::font::{draw_text, text_height, Align};
 use shoal::render::{save_png, Pixmap, Rgba};
 use shoal::runner::{run_set, SetOptions, SetSummary};
+use shoal::sets::endpoint_divergence;
 use shoal::swimmers::StrokeShape;
-use std::collections::BTreeMap;
 use std::f32::consts::FRAC_PI_2;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -387,8 +387,8 @@ struct Row {
     cost: Option<f64>,
     forward: Option<f32>,
     turning: Option<f32>,
-    /// Endpoints of Swimmer B by run index.
-    endpoints: BTreeMap<usize, glam::Vec2>,
+    /// Swimmer B's finished runs.
+    b: Option<SetSummary>,
     failures: Vec<String>,
 }
 
@@ -433,13 +433,13 @@ fn evaluate(config: &Config, args: &Args, reference_b: Option<&Path>) -> Row {
         };
         match set {
             Ok(s) => {
-                for r in &s.runs {
-                    row.endpoints.insert(r.index, r.summary.final_center);
-                    if reference_b.is_none() {
+                if reference_b.is_none() {
+                    for r in &s.runs {
                         wall += r.summary.wall_s;
                         sim += r.summary.simulated_s;
                     }
                 }
+                row.b = Some(s);
             }
             Err(e) => row.failures.push(format!("Swimmer B: {e}")),
         }
@@ -450,19 +450,11 @@ fn evaluate(config: &Config, args: &Args, reference_b: Option<&Path>) -> Row {
     row
 }
 
-/// Mean distance between matching endpoints, m, and how many matched.
+/// Mean distance between the endpoints of matching runs, m, and how many matched.
 fn endpoint_error(row: &Row, reference: &Row) -> Option<(f64, usize)> {
-    let d: Vec<f64> = row
-        .endpoints
-        .iter()
-        .filter_map(|(i, p)| {
-            reference
-                .endpoints
-                .get(i)
-                .map(|q| (*p - *q).length() as f64)
-        })
-        .collect();
-    (!d.is_empty()).then(|| (d.iter().sum::<f64>() / d.len() as f64, d.len()))
+    let d = endpoint_divergence(row.b.as_ref()?, reference.b.as_ref()?);
+    let n = d.len();
+    (n > 0).then(|| (d.iter().map(|&(_, x)| x as f64).sum::<f64>() / n as f64, n))
 }
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
@@ -580,11 +572,8 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
             fmt_opt(r.turning.map(f64::from), 3),
             fmt_opt(*turn, 3),
             fmt_opt(*b, 2),
-            if r.endpoints.is_empty() {
-                "—".into()
-            } else {
-                r.endpoints.len().to_string()
-            },
+            r.b.as_ref()
+                .map_or("—".into(), |b| b.runs.len().to_string()),
             status
         );
     }
