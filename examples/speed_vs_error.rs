@@ -132,7 +132,27 @@ impl Config {
             Kind::Drag => "drag".into(),
         };
         let rule = if self.physical { "physical" } else { "perstep" };
-        format!("{env}_dt{}ms_{rule}_r{}", self.dt * 1e3, self.radius)
+        let order = if self.liquidfun_order { "_lforder" } else { "" };
+        let sub = if self.sub_steps > 1 {
+            format!("_sub{}", self.sub_steps)
+        } else {
+            String::new()
+        };
+        format!(
+            "{env}_dt{}ms{sub}_{rule}_r{}{order}",
+            self.dt * 1e3,
+            self.radius
+        )
+    }
+
+    /// The configuration without what only says which runs to do (for merging sweeps).
+    fn physics(&self) -> Config {
+        Config {
+            sweep: "",
+            b: false,
+            gaits: false,
+            ..self.clone()
+        }
     }
 
     fn label(&self) -> String {
@@ -478,6 +498,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         match configs.iter().position(|k| k.key() == c.key()) {
             Some(i) => {
+                assert_eq!(
+                    configs[i].physics(),
+                    c.physics(),
+                    "two configurations, one key"
+                );
                 configs[i].b |= c.b;
                 configs[i].gaits |= c.gaits;
                 sweeps_of[i].push(c.sweep);

@@ -51,7 +51,7 @@ pub struct ParticleSystemDef {
     /// Contact-stage ordering.
     pub mode: SolverMode,
     /// How pressure, damping and the velocity limit depend on the step: liquidfun's per-step
-    /// rules (default), or the fluid of a reference step at any step (see
+    /// rules (default), or the fluid of a reference step at any finer step (see
     /// [`crate::time_scaling`]).
     pub time_scaling: TimeScaling,
 }

@@ -7,7 +7,7 @@
 //! step, and the speed is capped at `d/dt`. Halving `dt` therefore doubles the fluid's
 //! stiffness in physical time and its linear damping rate: the same scene at another time
 //! step is another fluid. [`TimeScaling::Physical`] keeps the fluid that liquidfun simulates at
-//! `reference_dt` (the paper's 1 ms) and simulates that same fluid at any `dt`. With
+//! `reference_dt` (the paper's 1 ms) and simulates that same fluid at any finer `dt`. With
 //! `s = dt / reference_dt` (dt = the particle sub-step):
 //!
 //! * **Pressure.** Per unit weight excess a pair receives `Δv = ps · ρ(d/dt_c)² · dt/(ρ d)`
@@ -28,9 +28,9 @@
 //!   bound of any drag and is kept too.
 //! * **Velocity limit.** `v_c = d/dt` is liquidfun's anti-tunnelling bound: no particle moves
 //!   more than a diameter per step, so no neighbour contact (range `d`) is stepped over and no
-//!   body contact is missed before the ray-cast clamp. It is also part of the reference fluid:
-//!   the twin start reaches it (250 m/s at 1 ms). Letting it grow to `d/dt` at a finer step
-//!   would change that fluid, so it stays at the reference's `d / reference_dt`; since
+//!   body contact is missed before the ray-cast clamp. It is also part of the reference fluid
+//!   (which clips any particle faster than 250 m/s at 1 ms). Letting it grow to `d/dt` at a
+//!   finer step would change that fluid, so it stays at the reference's `d / reference_dt`; since
 //!   `dt ≤ reference_dt`, that is never looser than the per-step bound `d/dt`, so tunnelling
 //!   stays excluded.
 //! * **Gravity, pending forces and the collision clamp** are already written per unit time
@@ -47,23 +47,24 @@
 //! for a coarser world step use `iterations` (sub-steps) or a larger `reference_dt` (a softer
 //! reference fluid).
 //!
-//! At `dt = reference_dt` every constant is computed by the same float operations as
-//! liquidfun's (`s` = 1 exactly, the critical speed from the same inverse step), so results
-//! are bit-identical to [`TimeScaling::PerStep`].
+//! At `dt = reference_dt` the constants are liquidfun's own (the same inverse step, `s` = 1),
+//! so results are bit-identical to [`TimeScaling::PerStep`].
 
 use crate::error::invalid;
 use crate::ParticleResult;
 use serde::{Deserialize, Serialize};
 
 /// Whether pressure, damping and the velocity limit follow the time step (liquidfun) or keep
-/// the fluid of a reference step at any step. See the module documentation for the scalings.
+/// the fluid of a reference step at any finer step. See the module documentation for the
+/// scalings.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum TimeScaling {
     /// liquidfun's per-step rules: the fluid's stiffness in physical time changes with `dt`.
     #[default]
     PerStep,
-    /// The fluid liquidfun simulates at `reference_dt`, at any step.
+    /// The fluid liquidfun simulates at `reference_dt`, at any sub-step up to `reference_dt`
+    /// (a coarser one is refused when stepping).
     Physical {
         /// The particle sub-step at which the fluid is liquidfun's, s (the paper's 0.001).
         reference_dt: f32,
@@ -71,7 +72,8 @@ pub enum TimeScaling {
 }
 
 impl TimeScaling {
-    /// The paper's fluid at any step: [`TimeScaling::Physical`] with a 1 ms reference.
+    /// The paper's fluid at any step up to 1 ms: [`TimeScaling::Physical`] with a 1 ms
+    /// reference.
     pub const PAPER: TimeScaling = TimeScaling::Physical {
         reference_dt: 0.001,
     };
