@@ -271,6 +271,8 @@ fn sweeps() -> Vec<Config> {
             });
         }
     }
+    // The default cloud twice, differing only in float rounding.
+    v.push(base("floor", Kind::Cloud(0.33), true));
     v.push(Config {
         liquidfun_order: true,
         ..base("floor", Kind::Cloud(0.33), true)
@@ -608,7 +610,7 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
     }
     .key();
     let cloud = rows.iter().position(|(c, _)| c.key() == cloud_key);
-    let floor = rows.iter().position(|(c, _)| c.sweep == "floor");
+    let floor = rows.iter().position(|(c, _)| c.liquidfun_order);
     if let (Some(a), Some(b)) = (cloud, floor) {
         let (ra, rb) = (&rows[a].1, &rows[b].1);
         let diff = |x: Option<f32>, y: Option<f32>| {
