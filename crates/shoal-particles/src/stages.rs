@@ -58,8 +58,9 @@ fn contact_pass_then<T, F, G>(
                     }
                 };
                 if interleave {
-                    for j in (0..crate::strips::STREAMS).step_by(2) {
-                        run_two(list(j), list(j + 1), offset, piece, &f);
+                    for j in (0..crate::strips::STREAMS).step_by(4) {
+                        let lists = [list(j), list(j + 1), list(j + 2), list(j + 3)];
+                        run_four(lists, offset, piece, &f);
                     }
                 } else {
                     for j in 0..crate::strips::STREAMS {
@@ -140,6 +141,42 @@ fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
     }
     run_list(&l1[n..], offset, data, f);
     run_list(&l2[n..], offset, data, f);
+}
+
+/// Four contact lists over disjoint particles, interleaved (see [`run_two`]); the lists left
+/// over once the shortest ends go on two at a time, longest first.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // one index walks four lists in step
+fn run_four<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    l: [&[Contact]; 4],
+    offset: usize,
+    data: &mut [T],
+    f: &F,
+) {
+    let n = l.iter().map(|x| x.len()).min().unwrap_or(0);
+    if n > 0 {
+        let mut a = l.map(|x| x[0].a as usize - offset);
+        let mut v = a.map(|i| data[i]);
+        for i in 0..n {
+            let c = [&l[0][i], &l[1][i], &l[2][i], &l[3][i]];
+            for k in 0..4 {
+                let next = c[k].a as usize - offset;
+                if next != a[k] {
+                    data[a[k]] = v[k];
+                    a[k] = next;
+                    v[k] = data[next];
+                }
+                f(c[k], &mut v[k], &mut data[c[k].b as usize - offset]);
+            }
+        }
+        for k in 0..4 {
+            data[a[k]] = v[k];
+        }
+    }
+    let mut rest = l.map(|x| &x[n..]);
+    rest.sort_unstable_by_key(|x| std::cmp::Reverse(x.len()));
+    run_two(rest[0], rest[1], offset, data, f);
+    run_two(rest[2], rest[3], offset, data, f);
 }
 
 /// Per-particle loop, parallel in the parallel mode (order-independent).
