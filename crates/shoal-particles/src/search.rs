@@ -46,13 +46,18 @@ impl Grid {
     /// whatever the thread count: a particle gets its previous row's contacts, then its own
     /// row's (in list order), then, if it opens a job, that carry.
     ///
+    /// `rows_done(w, aux)` is called on the slots of `weight` and `aux` once their sums are
+    /// final (a job's rows after it, the carried rows after the carries), each slot once.
     /// `side(keys)` runs alongside (the body-contact search, which needs only the keys).
-    pub fn find_contacts_weighted(
+    #[allow(clippy::too_many_arguments)]
+    pub fn find_contacts_weighted<A: Send>(
         &mut self,
         pos: &[Vec2],
         inv_d: f32,
         sq_d: f32,
         weight: &mut [f32],
+        aux: &mut [A],
+        rows_done: impl Fn(&[f32], &mut [A]) + Sync,
         side: impl FnOnce(&[u64]) + Send,
     ) {
         let strips = self.strip_count();
@@ -60,7 +65,7 @@ impl Grid {
         let bounds = &self.strip_bounds;
         let room = self.high_water + self.high_water / 4 + 64;
         self.weight_carry.resize(weight.len(), 0.0);
-        let job = |piece: crate::strips::ChunkPiece<'_, f32, Vec<Contact>>| {
+        let job = |piece: crate::strips::ChunkPiece<'_, f32, A, Vec<Contact>>| {
             let (w, carry, off) = (piece.data, piece.carry, piece.offset);
             w.fill(0.0);
             let end = off + w.len();
@@ -85,10 +90,17 @@ impl Grid {
                     sum_weights(out, off, w, |w, b, x| w[b - off] += x);
                 }
             }
+            // Only the first row still waits for its carry (none comes into row 0).
+            let from = if piece.strip == 0 {
+                0
+            } else {
+                bounds[(piece.strip + 1).min(strips)] as usize - off
+            };
+            rows_done(&w[from..], &mut piece.aux[from..]);
         };
         let (carry, lists) = (&mut self.weight_carry, &mut self.strip_contacts);
         rayon::join(
-            || crate::strips::for_chunks(weight, carry, lists, bounds, &job),
+            || crate::strips::for_chunks(weight, aux, carry, lists, bounds, &job),
             || side(keys),
         );
         let mut s = crate::strips::CHUNK;
@@ -97,6 +109,7 @@ impl Grid {
             for (w, c) in weight[lo..hi].iter_mut().zip(&self.weight_carry[lo..hi]) {
                 *w += *c;
             }
+            rows_done(&weight[lo..hi], &mut aux[lo..hi]);
             s += crate::strips::CHUNK;
         }
         let longest = self.strip_contacts[..strips]

@@ -213,10 +213,46 @@ pub(crate) fn compute_weight(
     });
 }
 
-/// Adds body-contact weights to weights already holding the particle-contact sums.
-pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact]) {
+/// liquidfun's per-particle pressure of a weight sum (`SolvePressure`'s first loop).
+#[inline(always)]
+pub(crate) fn pressure_fn(k: &StepConsts) -> impl Fn(f32) -> f32 + Copy + Sync {
+    let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
+    move |w: f32| b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p)
+}
+
+/// Adds body-contact weights to weights already holding the particle-contact sums, and
+/// recomputes the pressures of the particles they touch (the parallel mode computes the
+/// others as the weights are summed).
+pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact], k: &StepConsts) {
     for bc in bcs {
         parts.weight[bc.particle as usize] += bc.weight;
+    }
+    let pressure_of = pressure_fn(k);
+    for bc in bcs {
+        let a = bc.particle as usize;
+        parts.pressure[a] = pressure_of(parts.weight[a]);
+    }
+}
+
+/// The fast mode's `SolveForce` and `SolveGravity` on the velocity and force buffers, run
+/// alongside the contact search (which touches neither).
+pub(crate) fn force_and_gravity(
+    vel: &mut [Vec2],
+    force: &mut [Vec2],
+    has_force: &mut bool,
+    k: &StepConsts,
+) {
+    if *has_force {
+        let velocity_per_force = k.dt * k.particle_inv_mass;
+        for (v, f) in vel.iter_mut().zip(force.iter_mut()) {
+            *v += velocity_per_force * *f;
+            *f = Vec2::ZERO;
+        }
+        *has_force = false;
+    }
+    let g = k.gravity_dv;
+    if g != Vec2::ZERO {
+        vel.iter_mut().for_each(|v| *v += g);
     }
 }
 
@@ -265,10 +301,10 @@ pub(crate) fn solve_pressure(
     k: &StepConsts,
     mode: SolverMode,
 ) {
-    let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
-    let pressure_of = |w: f32| b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p);
+    let ppw = k.pressure_per_weight;
+    let pressure_of = pressure_fn(k);
     if mode == SolverMode::Parallel {
-        return solve_pressure_chunked(parts, grid, bcs, bodies, k, pressure_of);
+        return solve_pressure_chunked(parts, grid, bcs, bodies, k);
     }
     for (h, &w) in parts.pressure.iter_mut().zip(&parts.weight) {
         *h = pressure_of(w);
@@ -290,7 +326,8 @@ pub(crate) fn solve_pressure(
     });
 }
 
-/// The fast mode's `SolvePressure`. A pair's impulse depends on pressures only, never on the
+/// The fast mode's `SolvePressure` (the pressures are already computed, see
+/// [`add_body_weights`]). A pair's impulse depends on pressures only, never on the
 /// velocities, so all rows run at once in fixed `strips::CHUNK`-row jobs (see
 /// `for_chunks`): impulses into the next job's first row go to a carry added afterwards,
 /// which fixes every velocity's summation order whatever the thread count.
@@ -300,14 +337,9 @@ fn solve_pressure_chunked(
     bcs: &[BodyContact],
     bodies: &mut [FluidBody],
     k: &StepConsts,
-    pressure_of: impl Fn(f32) -> f32 + Sync,
 ) {
     let (ppw, vpp) = (k.pressure_per_weight, k.velocity_per_pressure);
-    let w = &parts.weight;
-    each_particle(SolverMode::Parallel, &mut parts.pressure, w, |h, &x| {
-        *h = pressure_of(x)
-    });
-    let h = &parts.pressure;
+    let h = &parts.pressure[..];
     for bc in bcs {
         let a = bc.particle as usize;
         let p = parts.pos[a];
@@ -320,8 +352,8 @@ fn solve_pressure_chunked(
     let strips = grid.strip_count();
     let lists = &grid.strip_contacts;
     let carry = &mut parts.scratch_vec2;
-    carry.resize(w.len(), Vec2::ZERO);
-    let job = |piece: crate::strips::ChunkPiece<'_, Vec2, ()>| {
+    carry.resize(h.len(), Vec2::ZERO);
+    let job = |piece: crate::strips::ChunkPiece<'_, Vec2, (), ()>| {
         let (v, carry, off) = (piece.data, piece.carry, piece.offset);
         let end = off + v.len();
         let last = piece.lists.len() - 1;
@@ -329,33 +361,45 @@ fn solve_pressure_chunked(
             let s = piece.strip + j;
             let list = &lists[s][..];
             let push =
-                |c: &Contact| vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
+                move |c: &Contact, ha: f32| vpp * c.weight * (ha + h[c.b as usize]) * c.normal;
             if j == last && !carry.is_empty() {
                 let next = (bounds[(s + 2).min(strips)] as usize) - end;
                 carry[..next].fill(Vec2::ZERO);
-                run_split(list, off, v, |c, va, v| {
-                    let f = push(c);
-                    *va -= f;
-                    let b = c.b as usize;
-                    if b < end {
-                        v[b - off] += f;
-                    } else {
-                        carry[b - end] += f;
-                    }
-                });
+                run_split(
+                    list,
+                    off,
+                    v,
+                    |a| h[a],
+                    |c, ha, va, v| {
+                        let f = push(c, ha);
+                        *va -= f;
+                        let b = c.b as usize;
+                        if b < end {
+                            v[b - off] += f;
+                        } else {
+                            carry[b - end] += f;
+                        }
+                    },
+                );
             } else {
-                run_split(list, off, v, |c, va, v| {
-                    let f = push(c);
-                    *va -= f;
-                    v[c.b as usize - off] += f;
-                });
+                run_split(
+                    list,
+                    off,
+                    v,
+                    |a| h[a],
+                    |c, ha, va, v| {
+                        let f = push(c, ha);
+                        *va -= f;
+                        v[c.b as usize - off] += f;
+                    },
+                );
             }
         }
     };
     // Unit entries: the jobs only need to know their rows (a `Vec<()>` never allocates).
-    let mut rows = vec![(); strips];
+    let (mut rows, mut units) = (vec![(); strips], vec![(); h.len()]);
     let vel = &mut parts.vel;
-    crate::strips::for_chunks(vel, carry, &mut rows, bounds, &job);
+    crate::strips::for_chunks(vel, &mut units, carry, &mut rows, bounds, &job);
     let mut s = crate::strips::CHUNK;
     while s < strips {
         let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);
@@ -366,20 +410,23 @@ fn solve_pressure_chunked(
     }
 }
 
-/// [`run_list`] where `f(contact, &mut data[a], data)` updates the `b` side itself.
+/// [`run_list`] where `f(contact, of_a(a), &mut data[a], data)` updates the `b` side itself
+/// (`of_a` is evaluated once per run of contacts sharing `a`).
 #[inline(always)]
-fn run_split<T: Copy>(
+fn run_split<T: Copy, U: Copy>(
     list: &[Contact],
     offset: usize,
     data: &mut [T],
-    mut f: impl FnMut(&Contact, &mut T, &mut [T]),
+    of_a: impl Fn(usize) -> U,
+    mut f: impl FnMut(&Contact, U, &mut T, &mut [T]),
 ) {
     let mut i = 0;
     while i < list.len() {
         let a = list[i].a;
         let mut va = data[a as usize - offset];
+        let ua = of_a(a as usize);
         while i < list.len() && list[i].a == a {
-            f(&list[i], &mut va, data);
+            f(&list[i], ua, &mut va, data);
             i += 1;
         }
         data[a as usize - offset] = va;

@@ -61,13 +61,15 @@ fn run<T, F>(
 pub(crate) const CHUNK: usize = 4;
 
 /// One piece of a [`for_chunks`] job.
-pub(crate) struct ChunkPiece<'a, T, L> {
+pub(crate) struct ChunkPiece<'a, T, A, L> {
     /// First strip of the job (a multiple of [`CHUNK`]).
     pub strip: usize,
     /// Slot of the first particle of `data`.
     pub offset: usize,
     /// Slots of strips `strip .. strip + CHUNK` (clamped).
     pub data: &'a mut [T],
+    /// The same slots of a second per-particle array.
+    pub aux: &'a mut [A],
     /// Room for the contributions to the next job's first strip, by slot from
     /// `offset + data.len()` (longer than that strip; empty for the last job).
     pub carry: &'a mut [T],
@@ -78,17 +80,19 @@ pub(crate) struct ChunkPiece<'a, T, L> {
 /// Calls `f` once per group of [`CHUNK`] consecutive strips, all jobs at the same time: a job
 /// writes its own slots of `data` and, for contacts reaching into the next job's first strip,
 /// its `carry`, a piece of `carry` (as long as `data`) lying over the next job's slots. The
-/// caller adds the carries in afterwards.
-pub(crate) fn for_chunks<T, L, F>(
+/// caller adds the carries in afterwards. `aux` (as long as `data`) is cut like `data`.
+pub(crate) fn for_chunks<T, A, L, F>(
     data: &mut [T],
+    aux: &mut [A],
     carry: &mut [T],
     lists: &mut [L],
     bounds: &[u32],
     f: &F,
 ) where
     T: Send,
+    A: Send,
     L: Send,
-    F: Fn(ChunkPiece<'_, T, L>) + Sync,
+    F: Fn(ChunkPiece<'_, T, A, L>) + Sync,
 {
     let strips = bounds.len() - 1;
     if strips == 0 {
@@ -97,7 +101,16 @@ pub(crate) fn for_chunks<T, L, F>(
     let jobs = strips.div_ceil(CHUNK);
     let first = bounds[CHUNK.min(strips)] as usize;
     let carry = &mut carry[first..];
-    run_chunks(data, 0, carry, &mut lists[..strips], bounds, (0, jobs), f);
+    run_chunks(
+        data,
+        aux,
+        0,
+        carry,
+        &mut lists[..strips],
+        bounds,
+        (0, jobs),
+        f,
+    );
 }
 
 /// Slot where job `k` starts.
@@ -105,8 +118,10 @@ fn chunk_start(bounds: &[u32], k: usize) -> usize {
     bounds[(CHUNK * k).min(bounds.len() - 1)] as usize
 }
 
-fn run_chunks<T, L, F>(
+#[allow(clippy::too_many_arguments)]
+fn run_chunks<T, A, L, F>(
     data: &mut [T],
+    aux: &mut [A],
     offset: usize,
     carry: &mut [T],
     lists: &mut [L],
@@ -115,14 +130,16 @@ fn run_chunks<T, L, F>(
     f: &F,
 ) where
     T: Send,
+    A: Send,
     L: Send,
-    F: Fn(ChunkPiece<'_, T, L>) + Sync,
+    F: Fn(ChunkPiece<'_, T, A, L>) + Sync,
 {
     if k1 - k0 == 1 {
         f(ChunkPiece {
             strip: CHUNK * k0,
             offset,
             data,
+            aux,
             carry,
             lists,
         });
@@ -131,12 +148,13 @@ fn run_chunks<T, L, F>(
     let km = (k0 + k1) / 2;
     let cut = chunk_start(bounds, km);
     let (left, right) = data.split_at_mut(cut - offset);
+    let (aleft, aright) = aux.split_at_mut(cut - offset);
     let carry_cut = chunk_start(bounds, km + 1) - chunk_start(bounds, k0 + 1);
     let (cleft, cright) = carry.split_at_mut(carry_cut);
     let (lleft, lright) = lists.split_at_mut(CHUNK * (km - k0));
     rayon::join(
-        || run_chunks(left, offset, cleft, lleft, bounds, (k0, km), f),
-        || run_chunks(right, cut, cright, lright, bounds, (km, k1), f),
+        || run_chunks(left, aleft, offset, cleft, lleft, bounds, (k0, km), f),
+        || run_chunks(right, aright, cut, cright, lright, bounds, (km, k1), f),
     );
 }
 
@@ -166,8 +184,10 @@ mod tests {
         let mut data = vec![0u8; 22];
         let mut carry = vec![0u8; 22];
         let mut lists = vec![0u8; 10];
+        let mut aux = vec![(); 22];
         let seen = Mutex::new(Vec::new());
-        for_chunks(&mut data, &mut carry, &mut lists, &bounds, &|p| {
+        for_chunks(&mut data, &mut aux, &mut carry, &mut lists, &bounds, &|p| {
+            assert_eq!(p.aux.len(), p.data.len());
             let c = p.carry.len();
             seen.lock()
                 .unwrap()

@@ -378,17 +378,29 @@ impl ParticleSystem {
             }
             let t_sort = clock.lap();
             self.grid.build_strips();
-            let (pos, w) = (&self.parts.pos, &mut self.parts.weight);
+            let parts = &mut self.parts;
+            let (pos, w, h) = (&parts.pos, &mut parts.weight, &mut parts.pressure);
             let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
             let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
             let mut body_search = |keys: &[u64]| {
                 update_body_contacts(pos, keys, bodies, &k, out, lists, parallel);
             };
             if parallel {
-                // Weights are summed as each row's contacts are found, while the body contacts
-                // are searched alongside; body weights come after.
+                // Weights (and from them pressures) are summed as each row's contacts are
+                // found, while the body contacts are searched and the pending forces applied
+                // alongside; body weights come after.
+                let (vel, force, has_force) =
+                    (&mut parts.vel, &mut parts.force, &mut parts.has_force);
+                let side = |keys: &[u64]| {
+                    body_search(keys);
+                    stages::force_and_gravity(vel, force, has_force, &k);
+                };
+                let pressure_of = stages::pressure_fn(&k);
+                let rows_done = |w: &[f32], h: &mut [f32]| {
+                    h.iter_mut().zip(w).for_each(|(h, &w)| *h = pressure_of(w));
+                };
                 self.grid
-                    .find_contacts_weighted(pos, inv_d, sq_d, w, body_search);
+                    .find_contacts_weighted(pos, inv_d, sq_d, w, h, rows_done, side);
             } else {
                 self.grid.find_contacts(pos, inv_d, sq_d, false);
                 body_search(&self.grid.keys);
@@ -396,13 +408,13 @@ impl ParticleSystem {
             let t_contacts = clock.lap();
             let t_body = clock.lap();
             if parallel {
-                stages::add_body_weights(&mut self.parts, &self.body_contacts);
+                stages::add_body_weights(&mut self.parts, &self.body_contacts, &k);
             } else {
                 stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+                stages::solve_force(&mut self.parts, &k, mode);
+                stages::solve_gravity(&mut self.parts, &k, mode);
             }
             let t_weight = clock.lap();
-            stages::solve_force(&mut self.parts, &k, mode);
-            stages::solve_gravity(&mut self.parts, &k, mode);
             let (body_list, _) = bodies.parts_mut();
             stages::solve_pressure(
                 &mut self.parts,
