@@ -71,10 +71,8 @@ fn key_row(key: u64) -> i64 {
 pub(crate) struct Grid {
     /// Key of each slot, ascending (valid after [`Grid::sort`] and the matching permutation).
     pub keys: Vec<u64>,
-    /// `(key, old slot)` pairs being sorted.
-    order: Vec<(u64, u32)>,
-    /// Old slot of each new slot.
-    pub perm: Vec<u32>,
+    /// `(key, old slot)` pairs in sorted order: the old slot of each new slot.
+    pub order: Vec<(u64, u32)>,
     /// Slot where each strip starts; the last entry is the particle count.
     pub strip_bounds: Vec<u32>,
     /// Contacts found from the particles of each strip, in liquidfun order.
@@ -88,7 +86,8 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// Computes keys of live particles and sorts them. Ties are broken by the previous slot,
+    /// Computes keys of live particles and sorts them into `order` (then
+    /// [`Grid::extract_keys`] fills `keys`). Ties are broken by the previous slot,
     /// i.e. a stable sort of the previous order (liquidfun keeps proxies in their last sorted
     /// order too, but its `std::sort` is unstable, so tie order can differ from it).
     ///
@@ -115,7 +114,6 @@ impl Grid {
                 // (key, old slot) pairs are unique, so every sort gives the same order.
                 self.order.par_sort_unstable();
             }
-            self.extract_order(true);
             return;
         } else if parallel {
             self.order.par_extend(pos.par_iter().enumerate().map(key));
@@ -136,26 +134,12 @@ impl Grid {
                 self.order.sort_unstable();
             }
         }
-        self.extract_order(parallel);
     }
 
-    /// Splits the sorted pairs into `perm` and `keys` (side by side if `parallel`).
-    fn extract_order(&mut self, parallel: bool) {
-        let (order, perm, keys) = (&self.order, &mut self.perm, &mut self.keys);
-        let mut perms = || {
-            perm.clear();
-            perm.extend(order.iter().map(|&(_, i)| i));
-        };
-        let mut keys = || {
-            keys.clear();
-            keys.extend(order.iter().map(|&(k, _)| k));
-        };
-        if parallel {
-            rayon::join(perms, keys);
-        } else {
-            perms();
-            keys();
-        }
+    /// The sorted keys out of `order` into `keys`.
+    pub fn extract_keys(order: &[(u64, u32)], keys: &mut Vec<u64>) {
+        keys.clear();
+        keys.extend(order.iter().map(|&(k, _)| k));
     }
 
     /// Cuts the sorted slots into strips, one per non-empty row.

@@ -133,9 +133,10 @@ impl Particles {
         }
     }
 
-    /// Renumbers slots: new slot `i` takes old slot `perm[i]`. Slots missing from `perm` must be
-    /// zombies; their handles are freed. Weight and pressure are not carried (recomputed each step).
-    pub fn permute(&mut self, perm: &[u32], parallel: bool) {
+    /// Renumbers slots: new slot `i` takes old slot `perm[i].1`. Slots missing from `perm` must
+    /// be zombies; their handles are freed. Weight and pressure are not carried (recomputed each
+    /// step). `side` runs alongside (the grid's key extraction).
+    pub fn permute(&mut self, perm: &[(u64, u32)], parallel: bool, side: impl FnOnce() + Send) {
         if self.zombie_count > 0 {
             for slot in 0..self.len() {
                 if self.zombie[slot] {
@@ -192,11 +193,15 @@ impl Particles {
         if parallel {
             rayon::join(
                 || vec2s(sv, pos, vel, force),
-                || u32s(su, group, color, handle, handle_slot),
+                || {
+                    u32s(su, group, color, handle, handle_slot);
+                    side();
+                },
             );
         } else {
             vec2s(sv, pos, vel, force);
             u32s(su, group, color, handle, handle_slot);
+            side();
         }
         self.zombie.clear();
         self.zombie.resize(n, false);
@@ -205,9 +210,9 @@ impl Particles {
     }
 }
 
-/// `data = [data[perm[0]], data[perm[1]], ...]`, through a reused scratch buffer.
-fn gather<T: Copy>(data: &mut Vec<T>, scratch: &mut Vec<T>, perm: &[u32]) {
+/// `data = [data[perm[0].1], data[perm[1].1], ...]`, through a reused scratch buffer.
+fn gather<T: Copy>(data: &mut Vec<T>, scratch: &mut Vec<T>, perm: &[(u64, u32)]) {
     scratch.clear();
-    scratch.extend(perm.iter().map(|&i| data[i as usize]));
+    scratch.extend(perm.iter().map(|&(_, i)| data[i as usize]));
     std::mem::swap(data, scratch);
 }

@@ -345,7 +345,10 @@ impl ParticleSystem {
             parallel,
             ties,
         );
-        self.parts.permute(&self.grid.perm, parallel);
+        let (order, keys) = (&self.grid.order, &mut self.grid.keys);
+        // The keys are split out alongside the gathers (one parallel region for both).
+        self.parts
+            .permute(order, parallel, || Grid::extract_keys(order, keys));
     }
 
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
