@@ -97,27 +97,65 @@ pub(crate) fn update_body_contacts(
     }
 }
 
+/// Particles inside some fixture's [`solve_collision`] search box: a flag per slot (all false
+/// between steps) and the flagged slots. The parallel mode moves every other particle before
+/// `SolveCollision`, which cannot touch them.
+#[derive(Default)]
+pub(crate) struct NearFixtures {
+    pub flag: Vec<bool>,
+    pub list: Vec<u32>,
+}
+
+impl NearFixtures {
+    /// Flags the particles of every fixture's search box (`keys` sorted, one per slot).
+    pub fn mark(&mut self, keys: &[u64], bodies: &FluidBodies, inv_d: f32) {
+        self.flag.resize(keys.len(), false);
+        let (flag, list) = (&mut self.flag, &mut self.list);
+        for fixture in bodies.fixtures() {
+            let aabb = fixture.aabb();
+            keys_in_box(keys, aabb.lower, aabb.upper, inv_d, |a| {
+                if !flag[a] {
+                    flag[a] = true;
+                    list.push(a as u32);
+                }
+            });
+        }
+    }
+
+    /// Back to no flags.
+    pub fn clear(&mut self) {
+        for &a in &self.list {
+            self.flag[a as usize] = false;
+        }
+        self.list.clear();
+    }
+}
+
 /// liquidfun's `SolveCollision`: a particle whose step would cross a fixture surface is stopped
 /// `b2_linearSlop` in front of it, and the removed velocity is parked in its force buffer (it
-/// comes back at the next sub-step's `SolveForce`; bodies receive nothing).
+/// comes back at the next sub-step's `SolveForce`; bodies receive nothing). `swept` is the
+/// box of all particles' start and end points if already known.
 pub(crate) fn solve_collision(
     parts: &mut Particles,
     grid: &Grid,
     bodies: &FluidBodies,
     k: &StepConsts,
     first_iteration: bool,
+    swept: Option<Aabb>,
 ) {
     if bodies.fixtures().is_empty() || parts.len() == 0 {
         return;
     }
-    let mut lo = Vec2::splat(f32::MAX);
-    let mut hi = Vec2::splat(-f32::MAX);
-    for (&p1, &v) in parts.pos.iter().zip(&parts.vel) {
-        let p2 = p1 + k.dt * v;
-        lo = lo.min(p1.min(p2));
-        hi = hi.max(p1.max(p2));
-    }
-    let query = Aabb::new(lo, hi);
+    let query = swept.unwrap_or_else(|| {
+        let mut lo = Vec2::splat(f32::MAX);
+        let mut hi = Vec2::splat(-f32::MAX);
+        for (&p1, &v) in parts.pos.iter().zip(&parts.vel) {
+            let p2 = p1 + k.dt * v;
+            lo = lo.min(p1.min(p2));
+            hi = hi.max(p1.max(p2));
+        }
+        Aabb::new(lo, hi)
+    });
     let particle_mass = k.particle_mass;
     for fixture in bodies.fixtures() {
         if !fixture.fat_aabb().overlaps(&query) {

@@ -10,6 +10,7 @@ use crate::storage::Particles;
 use crate::strips::for_parity;
 use glam::Vec2;
 use rayon::prelude::*;
+use shoal_rigid::Aabb;
 
 /// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
 /// (liquidfun) or strip-parallel. `interleave` runs a job's rows side by side (worth it when
@@ -20,23 +21,29 @@ where
     T: Send + Copy,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
 {
-    contact_pass_then(grid, mode, data, interleave, f, |_: &mut [T]| {});
+    // Unit entries: no second array (a `Vec<()>` never allocates).
+    let mut units = vec![(); data.len()];
+    let none = |_: usize, _: &mut [T], _: &mut [()]| {};
+    contact_pass_then(grid, mode, data, &mut units, interleave, f, none);
 }
 
-/// [`contact_pass`], then `finish` on every particle once no contact touches it any more (in
-/// the parallel mode while its rows are still in cache, in the same parallel pass). `finish`
-/// must treat particles independently.
-fn contact_pass_then<T, F, G>(
+/// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
+/// touches it any more (in the parallel mode while its rows are still in cache, in the same
+/// parallel pass; `aux` is a second per-particle array as long as `data`). `finish` must
+/// treat particles independently.
+fn contact_pass_then<T, A, F, G>(
     grid: &Grid,
     mode: SolverMode,
     data: &mut [T],
+    aux: &mut [A],
     interleave: bool,
     f: F,
     finish: G,
 ) where
     T: Send + Copy,
+    A: Send,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
-    G: Fn(&mut [T]) + Sync,
+    G: Fn(usize, &mut [T], &mut [A]) + Sync,
 {
     let strips = grid.strip_count();
     match mode {
@@ -44,11 +51,11 @@ fn contact_pass_then<T, F, G>(
             for list in &grid.strip_contacts[..strips] {
                 run_list(list, 0, data, &f);
             }
-            finish(data);
+            finish(0, data, aux);
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
-            let job = |s: usize, offset: usize, piece: &mut [T]| {
+            let job = |s: usize, offset: usize, piece: &mut [T], _: &mut [A]| {
                 let list = |j: usize| {
                     let t = s + 2 * j;
                     if t < strips {
@@ -68,17 +75,17 @@ fn contact_pass_then<T, F, G>(
                     }
                 }
             };
-            for_parity(data, &grid.strip_bounds, 0, &job);
+            for_parity(data, aux, &grid.strip_bounds, 0, &job);
             // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
             // done in the first phase and their last contacts (from the row below) are in
             // this job, so all of them are final when it ends. Only row 0 is in no such job.
-            let last = |s: usize, offset: usize, piece: &mut [T]| {
-                job(s, offset, piece);
-                finish(piece);
+            let last = |s: usize, offset: usize, piece: &mut [T], aux: &mut [A]| {
+                job(s, offset, piece, aux);
+                finish(offset, piece, aux);
             };
-            for_parity(data, &grid.strip_bounds, 1, &last);
+            for_parity(data, aux, &grid.strip_bounds, 1, &last);
             let row0 = grid.strip_bounds.get(1).map_or(0, |&b| b as usize);
-            finish(&mut data[..row0]);
+            finish(0, &mut data[..row0], &mut aux[..row0]);
         }
     }
 }
@@ -435,6 +442,10 @@ fn run_split<T: Copy, U: Copy>(
 
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
 /// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
+///
+/// The parallel mode goes on in the same pass with `LimitVelocity`, the swept box of
+/// `SolveCollision` (returned) and the position update of the particles not `near` a
+/// fixture; [`integrate_near`] moves the others after `SolveCollision`.
 pub(crate) fn solve_damping(
     parts: &mut Particles,
     grid: &Grid,
@@ -442,7 +453,8 @@ pub(crate) fn solve_damping(
     bodies: &mut [FluidBody],
     k: &StepConsts,
     mode: SolverMode,
-) {
+    near: &[bool],
+) -> Option<Aabb> {
     let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
         let a = bc.particle as usize;
@@ -482,10 +494,34 @@ pub(crate) fn solve_damping(
                 *va += f;
                 *vb -= f;
             };
-            let limit = |vs: &mut [Vec2]| vs.iter_mut().for_each(|v| limit_one(v, cv2));
-            contact_pass_then(grid, mode, &mut parts.vel, true, damp, limit);
+            // Then the swept box of `SolveCollision`, and the position update of every
+            // particle `SolveCollision` cannot touch (outside every fixture's search box).
+            let dt = k.dt;
+            let swept = std::sync::Mutex::new((Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX)));
+            let finish = |first: usize, vs: &mut [Vec2], ps: &mut [Vec2]| {
+                let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX));
+                let near = &near[first..first + vs.len()];
+                for ((v, p), &near) in vs.iter_mut().zip(ps.iter_mut()).zip(near) {
+                    limit_one(v, cv2);
+                    let p1 = *p;
+                    let p2 = p1 + dt * *v;
+                    lo = lo.min(p1.min(p2));
+                    hi = hi.max(p1.max(p2));
+                    if !near {
+                        *p = p2;
+                    }
+                }
+                // min and max are exact, so the order the jobs arrive in does not matter.
+                let mut s = swept.lock().unwrap_or_else(|e| e.into_inner());
+                *s = (s.0.min(lo), s.1.max(hi));
+            };
+            let (vel, pos) = (&mut parts.vel, &mut parts.pos);
+            contact_pass_then(grid, mode, vel, pos, true, damp, finish);
+            let (lo, hi) = swept.into_inner().unwrap_or_else(|e| e.into_inner());
+            return Some(Aabb::new(lo, hi));
         }
     }
+    None
 }
 
 /// liquidfun's velocity cap of one particle (`LimitVelocity`).
@@ -505,6 +541,14 @@ pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: Solver
     }
     let cv2 = k.critical_velocity_sq;
     parts.vel.iter_mut().for_each(|v| limit_one(v, cv2));
+}
+
+/// The parallel mode's position update of the particles [`solve_damping`] left (`list`).
+pub(crate) fn integrate_near(parts: &mut Particles, k: &StepConsts, list: &[u32]) {
+    for &a in list {
+        let a = a as usize;
+        parts.pos[a] += k.dt * parts.vel[a];
+    }
 }
 
 /// Symplectic Euler position update.

@@ -11,48 +11,58 @@
 pub(crate) const STREAMS: usize = 4;
 const SPAN: usize = 2 * STREAMS;
 
-/// Calls `f(s, first_slot, slots)` for `s = parity, parity + SPAN, ...`, where `slots` is the
-/// sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])`; `f` handles strips
+/// Calls `f(s, first_slot, slots, aux_slots)` for `s = parity, parity + SPAN, ...`, where
+/// `slots` is the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])` and
+/// `aux_slots` the same slots of `aux` (as long as `data`); `f` handles strips
 /// `s, s + 2, ..., s + SPAN - 2`.
-pub(crate) fn for_parity<T, F>(data: &mut [T], bounds: &[u32], parity: usize, f: &F)
-where
+pub(crate) fn for_parity<T, A, F>(
+    data: &mut [T],
+    aux: &mut [A],
+    bounds: &[u32],
+    parity: usize,
+    f: &F,
+) where
     T: Send,
-    F: Fn(usize, usize, &mut [T]) + Sync,
+    A: Send,
+    F: Fn(usize, usize, &mut [T], &mut [A]) + Sync,
 {
     let strips = bounds.len() - 1;
     if parity >= strips {
         return;
     }
     let jobs = (strips - parity).div_ceil(SPAN);
-    run(data, 0, bounds, parity, 0, jobs, f);
+    run(data, aux, 0, bounds, parity, (0, jobs), f);
 }
 
-fn run<T, F>(
+fn run<T, A, F>(
     data: &mut [T],
+    aux: &mut [A],
     offset: usize,
     bounds: &[u32],
     parity: usize,
-    k0: usize,
-    k1: usize,
+    (k0, k1): (usize, usize),
     f: &F,
 ) where
     T: Send,
-    F: Fn(usize, usize, &mut [T]) + Sync,
+    A: Send,
+    F: Fn(usize, usize, &mut [T], &mut [A]) + Sync,
 {
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
         let s = parity + SPAN * k0;
         let lo = bounds[s] as usize;
         let hi = bounds[(s + SPAN).min(strips)] as usize;
-        f(s, lo, &mut data[lo - offset..hi - offset]);
+        let (lo, hi) = (lo - offset, hi - offset);
+        f(s, lo + offset, &mut data[lo..hi], &mut aux[lo..hi]);
         return;
     }
     let km = (k0 + k1) / 2;
     let cut = bounds[parity + SPAN * km] as usize;
     let (left, right) = data.split_at_mut(cut - offset);
+    let (aleft, aright) = aux.split_at_mut(cut - offset);
     rayon::join(
-        || run(left, offset, bounds, parity, k0, km, f),
-        || run(right, cut, bounds, parity, km, k1, f),
+        || run(left, aleft, offset, bounds, parity, (k0, km), f),
+        || run(right, aright, cut, bounds, parity, (km, k1), f),
     );
 }
 
@@ -167,11 +177,19 @@ mod tests {
     fn pieces_cover_span_strips() {
         let bounds = [0u32, 3, 5, 9, 10, 14, 15, 17, 18, 20, 22];
         let mut data = vec![0u8; 22];
+        let mut aux = vec![0u16; 22];
         let seen = Mutex::new(Vec::new());
         for parity in 0..2 {
-            for_parity(&mut data, &bounds, parity, &|s, lo, piece: &mut [u8]| {
-                seen.lock().unwrap().push((s, lo, piece.len()));
-            });
+            for_parity(
+                &mut data,
+                &mut aux,
+                &bounds,
+                parity,
+                &|s, lo, piece: &mut [u8], a: &mut [u16]| {
+                    assert_eq!(a.len(), piece.len());
+                    seen.lock().unwrap().push((s, lo, piece.len()));
+                },
+            );
         }
         let mut seen = seen.into_inner().unwrap();
         seen.sort();

@@ -3,7 +3,7 @@
 
 use crate::bodies::FluidBodies;
 use crate::config::{ParticleSystemDef, StepConsts};
-use crate::coupling::{solve_collision, update_body_contacts, BodyContact};
+use crate::coupling::{solve_collision, update_body_contacts, BodyContact, NearFixtures};
 use crate::error::{check_finite_vec, ParticleError};
 use crate::grid::{Contact, Grid};
 use crate::group::{GroupId, ParticleGroupDef};
@@ -37,6 +37,7 @@ pub struct ParticleSystem {
     grid: Grid,
     body_contacts: Vec<BodyContact>,
     body_contact_lists: Vec<Vec<BodyContact>>,
+    near: NearFixtures,
     group_count: u32,
     profile: Option<StageTimes>,
 }
@@ -70,6 +71,7 @@ impl ParticleSystem {
             grid: Grid::default(),
             body_contacts: Vec::new(),
             body_contact_lists: Vec::new(),
+            near: NearFixtures::default(),
             group_count: 0,
             profile: None,
         })
@@ -394,9 +396,11 @@ impl ParticleSystem {
                 // alongside; body weights come after.
                 let (vel, force, has_force) =
                     (&mut parts.vel, &mut parts.force, &mut parts.has_force);
+                let near = &mut self.near;
                 let side = |keys: &[u64]| {
                     body_search(keys);
                     stages::force_and_gravity(vel, force, has_force, &k);
+                    near.mark(keys, bodies, inv_d);
                 };
                 let pressure_of = stages::pressure_fn(&k);
                 let rows_done = |w: &[f32], h: &mut [f32]| {
@@ -428,18 +432,26 @@ impl ParticleSystem {
                 mode,
             );
             let t_pressure = clock.lap();
-            stages::solve_damping(
+            let swept = stages::solve_damping(
                 &mut self.parts,
                 &self.grid,
                 &self.body_contacts,
                 body_list,
                 &k,
                 mode,
+                &self.near.flag,
             );
             let t_damping = clock.lap();
             stages::limit_velocity(&mut self.parts, &k, mode);
-            solve_collision(&mut self.parts, &self.grid, bodies, &k, iteration == 0);
-            stages::integrate(&mut self.parts, &k, mode);
+            let first = iteration == 0;
+            solve_collision(&mut self.parts, &self.grid, bodies, &k, first, swept);
+            if parallel {
+                // The damping pass moved every particle but these.
+                stages::integrate_near(&mut self.parts, &k, &self.near.list);
+                self.near.clear();
+            } else {
+                stages::integrate(&mut self.parts, &k, mode);
+            }
             let t_collision = clock.lap();
             if let Some(p) = &mut self.profile {
                 p.sort += t_sort;
