@@ -10,6 +10,7 @@ use crate::storage::Particles;
 use crate::strips::for_parity;
 use glam::Vec2;
 use rayon::prelude::*;
+use shoal_rigid::Aabb;
 
 /// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
 /// (liquidfun) or strip-parallel. `interleave` runs a job's rows side by side (worth it when
@@ -20,23 +21,29 @@ where
     T: Send + Copy,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
 {
-    contact_pass_then(grid, mode, data, interleave, f, |_: &mut [T]| {});
+    // Unit entries: no second array (a `Vec<()>` never allocates).
+    let mut units = vec![(); data.len()];
+    let none = |_: usize, _: &mut [T], _: &mut [()]| {};
+    contact_pass_then(grid, mode, data, &mut units, interleave, f, none);
 }
 
-/// [`contact_pass`], then `finish` on every particle once no contact touches it any more (in
-/// the parallel mode while its rows are still in cache, in the same parallel pass). `finish`
-/// must treat particles independently.
-fn contact_pass_then<T, F, G>(
+/// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
+/// touches it any more (in the parallel mode while its rows are still in cache, in the same
+/// parallel pass; `aux` is a second per-particle array as long as `data`). `finish` must
+/// treat particles independently.
+fn contact_pass_then<T, A, F, G>(
     grid: &Grid,
     mode: SolverMode,
     data: &mut [T],
+    aux: &mut [A],
     interleave: bool,
     f: F,
     finish: G,
 ) where
     T: Send + Copy,
+    A: Send,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
-    G: Fn(&mut [T]) + Sync,
+    G: Fn(usize, &mut [T], &mut [A]) + Sync,
 {
     let strips = grid.strip_count();
     match mode {
@@ -44,11 +51,11 @@ fn contact_pass_then<T, F, G>(
             for list in &grid.strip_contacts[..strips] {
                 run_list(list, 0, data, &f);
             }
-            finish(data);
+            finish(0, data, aux);
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
-            let job = |s: usize, offset: usize, piece: &mut [T]| {
+            let job = |s: usize, offset: usize, piece: &mut [T], _: &mut [A]| {
                 let list = |j: usize| {
                     let t = s + 2 * j;
                     if t < strips {
@@ -58,8 +65,9 @@ fn contact_pass_then<T, F, G>(
                     }
                 };
                 if interleave {
-                    for j in (0..crate::strips::STREAMS).step_by(2) {
-                        run_two(list(j), list(j + 1), offset, piece, &f);
+                    for j in (0..crate::strips::STREAMS).step_by(4) {
+                        let lists = [list(j), list(j + 1), list(j + 2), list(j + 3)];
+                        run_four(lists, offset, piece, &f);
                     }
                 } else {
                     for j in 0..crate::strips::STREAMS {
@@ -67,17 +75,17 @@ fn contact_pass_then<T, F, G>(
                     }
                 }
             };
-            for_parity(data, &grid.strip_bounds, 0, &job);
+            for_parity(data, aux, &grid.strip_bounds, 0, &job);
             // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
             // done in the first phase and their last contacts (from the row below) are in
             // this job, so all of them are final when it ends. Only row 0 is in no such job.
-            let last = |s: usize, offset: usize, piece: &mut [T]| {
-                job(s, offset, piece);
-                finish(piece);
+            let last = |s: usize, offset: usize, piece: &mut [T], aux: &mut [A]| {
+                job(s, offset, piece, aux);
+                finish(offset, piece, aux);
             };
-            for_parity(data, &grid.strip_bounds, 1, &last);
+            for_parity(data, aux, &grid.strip_bounds, 1, &last);
             let row0 = grid.strip_bounds.get(1).map_or(0, |&b| b as usize);
-            finish(&mut data[..row0]);
+            finish(0, &mut data[..row0], &mut aux[..row0]);
         }
     }
 }
@@ -142,6 +150,42 @@ fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
     run_list(&l2[n..], offset, data, f);
 }
 
+/// Four contact lists over disjoint particles, interleaved (see [`run_two`]); the lists left
+/// over once the shortest ends go on two at a time, longest first.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // one index walks four lists in step
+fn run_four<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+    l: [&[Contact]; 4],
+    offset: usize,
+    data: &mut [T],
+    f: &F,
+) {
+    let n = l.iter().map(|x| x.len()).min().unwrap_or(0);
+    if n > 0 {
+        let mut a = l.map(|x| x[0].a as usize - offset);
+        let mut v = a.map(|i| data[i]);
+        for i in 0..n {
+            let c = [&l[0][i], &l[1][i], &l[2][i], &l[3][i]];
+            for k in 0..4 {
+                let next = c[k].a as usize - offset;
+                if next != a[k] {
+                    data[a[k]] = v[k];
+                    a[k] = next;
+                    v[k] = data[next];
+                }
+                f(c[k], &mut v[k], &mut data[c[k].b as usize - offset]);
+            }
+        }
+        for k in 0..4 {
+            data[a[k]] = v[k];
+        }
+    }
+    let mut rest = l.map(|x| &x[n..]);
+    rest.sort_unstable_by_key(|x| std::cmp::Reverse(x.len()));
+    run_two(rest[0], rest[1], offset, data, f);
+    run_two(rest[2], rest[3], offset, data, f);
+}
+
 /// Per-particle loop, parallel in the parallel mode (order-independent).
 fn each_particle<A: Send, B: Sync>(
     mode: SolverMode,
@@ -176,10 +220,46 @@ pub(crate) fn compute_weight(
     });
 }
 
-/// Adds body-contact weights to weights already holding the particle-contact sums.
-pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact]) {
+/// liquidfun's per-particle pressure of a weight sum (`SolvePressure`'s first loop).
+#[inline(always)]
+pub(crate) fn pressure_fn(k: &StepConsts) -> impl Fn(f32) -> f32 + Copy + Sync {
+    let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
+    move |w: f32| b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p)
+}
+
+/// Adds body-contact weights to weights already holding the particle-contact sums, and
+/// recomputes the pressures of the particles they touch (the parallel mode computes the
+/// others as the weights are summed).
+pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact], k: &StepConsts) {
     for bc in bcs {
         parts.weight[bc.particle as usize] += bc.weight;
+    }
+    let pressure_of = pressure_fn(k);
+    for bc in bcs {
+        let a = bc.particle as usize;
+        parts.pressure[a] = pressure_of(parts.weight[a]);
+    }
+}
+
+/// The fast mode's `SolveForce` and `SolveGravity` on the velocity and force buffers, run
+/// alongside the contact search (which touches neither).
+pub(crate) fn force_and_gravity(
+    vel: &mut [Vec2],
+    force: &mut [Vec2],
+    has_force: &mut bool,
+    k: &StepConsts,
+) {
+    if *has_force {
+        let velocity_per_force = k.dt * k.particle_inv_mass;
+        for (v, f) in vel.iter_mut().zip(force.iter_mut()) {
+            *v += velocity_per_force * *f;
+            *f = Vec2::ZERO;
+        }
+        *has_force = false;
+    }
+    let g = k.gravity_dv;
+    if g != Vec2::ZERO {
+        vel.iter_mut().for_each(|v| *v += g);
     }
 }
 
@@ -228,10 +308,10 @@ pub(crate) fn solve_pressure(
     k: &StepConsts,
     mode: SolverMode,
 ) {
-    let (ppw, max_p) = (k.pressure_per_weight, k.max_pressure);
-    let pressure_of = |w: f32| b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p);
+    let ppw = k.pressure_per_weight;
+    let pressure_of = pressure_fn(k);
     if mode == SolverMode::Parallel {
-        return solve_pressure_chunked(parts, grid, bcs, bodies, k, pressure_of);
+        return solve_pressure_chunked(parts, grid, bcs, bodies, k);
     }
     for (h, &w) in parts.pressure.iter_mut().zip(&parts.weight) {
         *h = pressure_of(w);
@@ -253,7 +333,8 @@ pub(crate) fn solve_pressure(
     });
 }
 
-/// The fast mode's `SolvePressure`. A pair's impulse depends on pressures only, never on the
+/// The fast mode's `SolvePressure` (the pressures are already computed, see
+/// [`add_body_weights`]). A pair's impulse depends on pressures only, never on the
 /// velocities, so all rows run at once in fixed `strips::CHUNK`-row jobs (see
 /// `for_chunks`): impulses into the next job's first row go to a carry added afterwards,
 /// which fixes every velocity's summation order whatever the thread count.
@@ -263,14 +344,9 @@ fn solve_pressure_chunked(
     bcs: &[BodyContact],
     bodies: &mut [FluidBody],
     k: &StepConsts,
-    pressure_of: impl Fn(f32) -> f32 + Sync,
 ) {
     let (ppw, vpp) = (k.pressure_per_weight, k.velocity_per_pressure);
-    let w = &parts.weight;
-    each_particle(SolverMode::Parallel, &mut parts.pressure, w, |h, &x| {
-        *h = pressure_of(x)
-    });
-    let h = &parts.pressure;
+    let h = &parts.pressure[..];
     for bc in bcs {
         let a = bc.particle as usize;
         let p = parts.pos[a];
@@ -283,8 +359,8 @@ fn solve_pressure_chunked(
     let strips = grid.strip_count();
     let lists = &grid.strip_contacts;
     let carry = &mut parts.scratch_vec2;
-    carry.resize(w.len(), Vec2::ZERO);
-    let job = |piece: crate::strips::ChunkPiece<'_, Vec2, ()>| {
+    carry.resize(h.len(), Vec2::ZERO);
+    let job = |piece: crate::strips::ChunkPiece<'_, Vec2, (), ()>| {
         let (v, carry, off) = (piece.data, piece.carry, piece.offset);
         let end = off + v.len();
         let last = piece.lists.len() - 1;
@@ -292,33 +368,45 @@ fn solve_pressure_chunked(
             let s = piece.strip + j;
             let list = &lists[s][..];
             let push =
-                |c: &Contact| vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
+                move |c: &Contact, ha: f32| vpp * c.weight * (ha + h[c.b as usize]) * c.normal;
             if j == last && !carry.is_empty() {
                 let next = (bounds[(s + 2).min(strips)] as usize) - end;
                 carry[..next].fill(Vec2::ZERO);
-                run_split(list, off, v, |c, va, v| {
-                    let f = push(c);
-                    *va -= f;
-                    let b = c.b as usize;
-                    if b < end {
-                        v[b - off] += f;
-                    } else {
-                        carry[b - end] += f;
-                    }
-                });
+                run_split(
+                    list,
+                    off,
+                    v,
+                    |a| h[a],
+                    |c, ha, va, v| {
+                        let f = push(c, ha);
+                        *va -= f;
+                        let b = c.b as usize;
+                        if b < end {
+                            v[b - off] += f;
+                        } else {
+                            carry[b - end] += f;
+                        }
+                    },
+                );
             } else {
-                run_split(list, off, v, |c, va, v| {
-                    let f = push(c);
-                    *va -= f;
-                    v[c.b as usize - off] += f;
-                });
+                run_split(
+                    list,
+                    off,
+                    v,
+                    |a| h[a],
+                    |c, ha, va, v| {
+                        let f = push(c, ha);
+                        *va -= f;
+                        v[c.b as usize - off] += f;
+                    },
+                );
             }
         }
     };
     // Unit entries: the jobs only need to know their rows (a `Vec<()>` never allocates).
-    let mut rows = vec![(); strips];
+    let (mut rows, mut units) = (vec![(); strips], vec![(); h.len()]);
     let vel = &mut parts.vel;
-    crate::strips::for_chunks(vel, carry, &mut rows, bounds, &job);
+    crate::strips::for_chunks(vel, &mut units, carry, &mut rows, bounds, &job);
     let mut s = crate::strips::CHUNK;
     while s < strips {
         let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);
@@ -329,20 +417,23 @@ fn solve_pressure_chunked(
     }
 }
 
-/// [`run_list`] where `f(contact, &mut data[a], data)` updates the `b` side itself.
+/// [`run_list`] where `f(contact, of_a(a), &mut data[a], data)` updates the `b` side itself
+/// (`of_a` is evaluated once per run of contacts sharing `a`).
 #[inline(always)]
-fn run_split<T: Copy>(
+fn run_split<T: Copy, U: Copy>(
     list: &[Contact],
     offset: usize,
     data: &mut [T],
-    mut f: impl FnMut(&Contact, &mut T, &mut [T]),
+    of_a: impl Fn(usize) -> U,
+    mut f: impl FnMut(&Contact, U, &mut T, &mut [T]),
 ) {
     let mut i = 0;
     while i < list.len() {
         let a = list[i].a;
         let mut va = data[a as usize - offset];
+        let ua = of_a(a as usize);
         while i < list.len() && list[i].a == a {
-            f(&list[i], &mut va, data);
+            f(&list[i], ua, &mut va, data);
             i += 1;
         }
         data[a as usize - offset] = va;
@@ -351,6 +442,10 @@ fn run_split<T: Copy>(
 
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
 /// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
+///
+/// The parallel mode goes on in the same pass with `LimitVelocity`, the swept box of
+/// `SolveCollision` (returned) and the position update of the particles not `near` a
+/// fixture; [`integrate_near`] moves the others after `SolveCollision`.
 pub(crate) fn solve_damping(
     parts: &mut Particles,
     grid: &Grid,
@@ -358,7 +453,8 @@ pub(crate) fn solve_damping(
     bodies: &mut [FluidBody],
     k: &StepConsts,
     mode: SolverMode,
-) {
+    near: &[bool],
+) -> Option<Aabb> {
     let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
         let a = bc.particle as usize;
@@ -398,10 +494,34 @@ pub(crate) fn solve_damping(
                 *va += f;
                 *vb -= f;
             };
-            let limit = |vs: &mut [Vec2]| vs.iter_mut().for_each(|v| limit_one(v, cv2));
-            contact_pass_then(grid, mode, &mut parts.vel, true, damp, limit);
+            // Then the swept box of `SolveCollision`, and the position update of every
+            // particle `SolveCollision` cannot touch (outside every fixture's search box).
+            let dt = k.dt;
+            let swept = std::sync::Mutex::new((Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX)));
+            let finish = |first: usize, vs: &mut [Vec2], ps: &mut [Vec2]| {
+                let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX));
+                let near = &near[first..first + vs.len()];
+                for ((v, p), &near) in vs.iter_mut().zip(ps.iter_mut()).zip(near) {
+                    limit_one(v, cv2);
+                    let p1 = *p;
+                    let p2 = p1 + dt * *v;
+                    lo = lo.min(p1.min(p2));
+                    hi = hi.max(p1.max(p2));
+                    if !near {
+                        *p = p2;
+                    }
+                }
+                // min and max are exact, so the order the jobs arrive in does not matter.
+                let mut s = swept.lock().unwrap_or_else(|e| e.into_inner());
+                *s = (s.0.min(lo), s.1.max(hi));
+            };
+            let (vel, pos) = (&mut parts.vel, &mut parts.pos);
+            contact_pass_then(grid, mode, vel, pos, true, damp, finish);
+            let (lo, hi) = swept.into_inner().unwrap_or_else(|e| e.into_inner());
+            return Some(Aabb::new(lo, hi));
         }
     }
+    None
 }
 
 /// liquidfun's velocity cap of one particle (`LimitVelocity`).
@@ -421,6 +541,14 @@ pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: Solver
     }
     let cv2 = k.critical_velocity_sq;
     parts.vel.iter_mut().for_each(|v| limit_one(v, cv2));
+}
+
+/// The parallel mode's position update of the particles [`solve_damping`] left (`list`).
+pub(crate) fn integrate_near(parts: &mut Particles, k: &StepConsts, list: &[u32]) {
+    for &a in list {
+        let a = a as usize;
+        parts.pos[a] += k.dt * parts.vel[a];
+    }
 }
 
 /// Symplectic Euler position update.

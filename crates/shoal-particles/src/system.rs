@@ -3,7 +3,7 @@
 
 use crate::bodies::FluidBodies;
 use crate::config::{ParticleSystemDef, StepConsts};
-use crate::coupling::{solve_collision, update_body_contacts, BodyContact};
+use crate::coupling::{solve_collision, update_body_contacts, BodyContact, NearFixtures};
 use crate::error::{check_finite_vec, ParticleError};
 use crate::grid::{Contact, Grid};
 use crate::group::{GroupId, ParticleGroupDef};
@@ -37,6 +37,7 @@ pub struct ParticleSystem {
     grid: Grid,
     body_contacts: Vec<BodyContact>,
     body_contact_lists: Vec<Vec<BodyContact>>,
+    near: NearFixtures,
     group_count: u32,
     profile: Option<StageTimes>,
 }
@@ -70,6 +71,7 @@ impl ParticleSystem {
             grid: Grid::default(),
             body_contacts: Vec::new(),
             body_contact_lists: Vec::new(),
+            near: NearFixtures::default(),
             group_count: 0,
             profile: None,
         })
@@ -345,7 +347,10 @@ impl ParticleSystem {
             parallel,
             ties,
         );
-        self.parts.permute(&self.grid.perm, parallel);
+        let (order, keys) = (&self.grid.order, &mut self.grid.keys);
+        // The keys are split out alongside the gathers (one parallel region for both).
+        self.parts
+            .permute(order, parallel, || Grid::extract_keys(order, keys));
     }
 
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
@@ -378,17 +383,31 @@ impl ParticleSystem {
             }
             let t_sort = clock.lap();
             self.grid.build_strips();
-            let (pos, w) = (&self.parts.pos, &mut self.parts.weight);
+            let parts = &mut self.parts;
+            let (pos, w, h) = (&parts.pos, &mut parts.weight, &mut parts.pressure);
             let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
             let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
             let mut body_search = |keys: &[u64]| {
                 update_body_contacts(pos, keys, bodies, &k, out, lists, parallel);
             };
             if parallel {
-                // Weights are summed as each row's contacts are found, while the body contacts
-                // are searched alongside; body weights come after.
+                // Weights (and from them pressures) are summed as each row's contacts are
+                // found, while the body contacts are searched and the pending forces applied
+                // alongside; body weights come after.
+                let (vel, force, has_force) =
+                    (&mut parts.vel, &mut parts.force, &mut parts.has_force);
+                let near = &mut self.near;
+                let side = |keys: &[u64]| {
+                    body_search(keys);
+                    stages::force_and_gravity(vel, force, has_force, &k);
+                    near.mark(keys, bodies, inv_d);
+                };
+                let pressure_of = stages::pressure_fn(&k);
+                let rows_done = |w: &[f32], h: &mut [f32]| {
+                    h.iter_mut().zip(w).for_each(|(h, &w)| *h = pressure_of(w));
+                };
                 self.grid
-                    .find_contacts_weighted(pos, inv_d, sq_d, w, body_search);
+                    .find_contacts_weighted(pos, inv_d, sq_d, w, h, rows_done, side);
             } else {
                 self.grid.find_contacts(pos, inv_d, sq_d, false);
                 body_search(&self.grid.keys);
@@ -396,13 +415,13 @@ impl ParticleSystem {
             let t_contacts = clock.lap();
             let t_body = clock.lap();
             if parallel {
-                stages::add_body_weights(&mut self.parts, &self.body_contacts);
+                stages::add_body_weights(&mut self.parts, &self.body_contacts, &k);
             } else {
                 stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+                stages::solve_force(&mut self.parts, &k, mode);
+                stages::solve_gravity(&mut self.parts, &k, mode);
             }
             let t_weight = clock.lap();
-            stages::solve_force(&mut self.parts, &k, mode);
-            stages::solve_gravity(&mut self.parts, &k, mode);
             let (body_list, _) = bodies.parts_mut();
             stages::solve_pressure(
                 &mut self.parts,
@@ -413,18 +432,26 @@ impl ParticleSystem {
                 mode,
             );
             let t_pressure = clock.lap();
-            stages::solve_damping(
+            let swept = stages::solve_damping(
                 &mut self.parts,
                 &self.grid,
                 &self.body_contacts,
                 body_list,
                 &k,
                 mode,
+                &self.near.flag,
             );
             let t_damping = clock.lap();
             stages::limit_velocity(&mut self.parts, &k, mode);
-            solve_collision(&mut self.parts, &self.grid, bodies, &k, iteration == 0);
-            stages::integrate(&mut self.parts, &k, mode);
+            let first = iteration == 0;
+            solve_collision(&mut self.parts, &self.grid, bodies, &k, first, swept);
+            if parallel {
+                // The damping pass moved every particle but these.
+                stages::integrate_near(&mut self.parts, &k, &self.near.list);
+                self.near.clear();
+            } else {
+                stages::integrate(&mut self.parts, &k, mode);
+            }
             let t_collision = clock.lap();
             if let Some(p) = &mut self.profile {
                 p.sort += t_sort;
