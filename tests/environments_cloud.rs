@@ -436,3 +436,50 @@ fn jet_swims_straight_and_turns_both_ways_in_the_mobile_tank() {
     );
     assert!(right < -1.0, "left chamber turns at {right} rad/s");
 }
+
+/// Total momentum of the water per unit particle mass, kg·m/s / kg.
+fn water_momentum(fluid: &ParticleSystem) -> Vec2 {
+    fluid.velocities().iter().copied().sum()
+}
+
+/// With `momentum_neutral_restoring`, the confining spring's push is taken back from all the
+/// water: the upkeep alone (no exchange, no damping) leaves the water's momentum as it was,
+/// while the plain spring changes it.
+#[test]
+fn momentum_neutral_restoring_adds_no_momentum() {
+    let change = |neutral: bool| {
+        let cloud = ParticleCloud::new(ParticleCloudDef {
+            momentum_neutral_restoring: neutral,
+            exchanges_per_step: 0,
+            max_refill_per_step: 0,
+            restoring_damping: 0.0,
+            ..ParticleCloudDef::default()
+        })
+        .unwrap();
+        let mut s = sim(&triangle(0.0), Box::new(cloud));
+        // Let the over-dense start push water past the boundary, where the spring acts.
+        s.run(100).unwrap();
+        let before = water_momentum(s.environment.fluid().unwrap());
+        let Simulation {
+            environment,
+            world,
+            swimmer,
+            ..
+        } = &mut s;
+        environment.prepare_step(world, swimmer, 1e-3).unwrap();
+        (water_momentum(s.environment.fluid().unwrap()) - before).length()
+    };
+    let plain = change(false);
+    let neutral = change(true);
+    // The plain spring's push on the halo sums to 8.9 m/s over the particles (measured);
+    // taken back, f32 round-off of the 1,400-term sums remains (measured 0.0033): 1e-3 of the
+    // plain push leaves a margin of about 3.
+    assert!(
+        plain > 1.0,
+        "plain spring changed the momentum by only {plain}"
+    );
+    assert!(
+        neutral < 1e-3 * plain,
+        "neutral spring left {neutral} (plain {plain})"
+    );
+}

@@ -46,6 +46,17 @@ pub struct ParticleCloudDef {
     /// Largest inward restoring acceleration of the spring part, m/s² (bounds the push on far
     /// strays).
     pub max_restoring_acceleration: f32,
+    /// Take the restoring spring's net push back from all the water, spread evenly, so that
+    /// holding the water together adds no momentum to it (`false`, the paper's plain spring).
+    /// The spring acts in the frame of the square, which moves with the swimmer, so water
+    /// left behind at the trailing edge is pulled along and drags the cloud with the swimmer
+    /// (the positive feedback of SPEC.md §2): with one exchange a step Swimmer C in the 3.5 m
+    /// cloud ends a median 690 m from the source after 90 s (7.7 m/s). Taking the push back
+    /// is no cure: swimmer and cloud then form a closed system whose centre of mass cannot
+    /// move, the 0.25 kg of water cannot take up the 4.5 kg swimmer's momentum, and the
+    /// synchronous gait stalls after 0.6 m (measured with `cloud_probe`). The open water the
+    /// cloud stands for must be able to absorb momentum; the mobile tank's walls do.
+    pub momentum_neutral_restoring: bool,
     /// Damping rate of the outward velocity of particles beyond the boundary, 1/s (inward
     /// motion is left alone, so injected particles drift in freely). Without it the spray of
     /// the two groups' violent start (SPEC.md §1: kicks near 50 m/s) outruns any weak spring.
@@ -90,6 +101,7 @@ impl Default for ParticleCloudDef {
             groups: 2,
             restoring_stiffness: 1000.0,
             max_restoring_acceleration: 5000.0,
+            momentum_neutral_restoring: false,
             restoring_damping: 50.0,
             exchanges_per_step: 1,
             injection_offset: 0.25,
@@ -309,6 +321,7 @@ impl ParticleCloud {
         let live_before = self.fluid.live_count();
         // Explicit damping would reverse the velocity for rate * dt > 1; cap it at removal.
         let damp = (d.restoring_damping * dt).min(1.0);
+        let mut spring_push = Vec2::ZERO;
         for slot in 0..self.fluid.len() {
             let u = self.fluid.positions()[slot] - self.center;
             if u.x.abs() > stray || u.y.abs() > stray {
@@ -330,8 +343,19 @@ impl ParticleCloud {
                     if excess.x * v.x > 0.0 { v.x } else { 0.0 },
                     if excess.y * v.y > 0.0 { v.y } else { 0.0 },
                 );
+                spring_push += spring * dt;
                 self.fluid
                     .add_velocity_at(slot, spring * dt - damp * outward);
+            }
+        }
+        let slots = self.fluid.len();
+        if d.momentum_neutral_restoring && slots > 0 && spring_push != Vec2::ZERO {
+            // Every particle has the same mass, so an even share of the velocity change
+            // cancels the spring's momentum (up to the share of the few slots destroyed this
+            // step, which are dropped at the next sort).
+            let share = -spring_push / slots as f32;
+            for slot in 0..slots {
+                self.fluid.add_velocity_at(slot, share);
             }
         }
         let deleted = live_before - self.fluid.live_count();
