@@ -74,6 +74,39 @@ struct Args {
     /// Worker threads (runs in parallel).
     #[arg(long, default_value_t = 2)]
     threads: usize,
+    /// Steps timed per configuration for the cost column: the synchronous gait from the
+    /// origin, after its 0.7 s start, alone on one thread (the sweep's runs share the cores,
+    /// so their own wall times depend on what ran beside them). 0: cost from the runs.
+    #[arg(long, default_value_t = 1000)]
+    cost_steps: u64,
+}
+
+/// Wall seconds per simulated second of `config`'s synchronous gait, measured alone on one
+/// thread over `steps` steps after the 0.7 s unactuated start.
+fn measure_cost(config: &Config, steps: u64) -> Result<f64, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| e.to_string())?;
+    pool.install(|| {
+        let settings = config.settings();
+        let spec = open_loop_gait(0.0, 0.0, 90.0, StrokeShape::Sine);
+        let env = config.environment().build().map_err(|e| e.to_string())?;
+        let mut sim = shoal::env::Simulation::new(
+            &spec,
+            glam::Vec2::ZERO,
+            0.0,
+            env,
+            glam::Vec2::new(1.0e3, 0.0),
+            settings,
+        )
+        .map_err(|e| e.to_string())?;
+        let warm_up = (0.7 / settings.dt as f64).round() as u64;
+        sim.run(warm_up).map_err(|e| e.to_string())?;
+        let clock = std::time::Instant::now();
+        sim.run(steps).map_err(|e| e.to_string())?;
+        Ok(clock.elapsed().as_secs_f64() / (steps as f64 * settings.dt as f64))
+    })
 }
 
 /// Where the water is.
@@ -379,7 +412,8 @@ fn load_reference(dir: &Path, args: &Args) -> Result<SetSummary, String> {
                 r.index
             ));
         }
-        if (r.summary.simulated_s - args.b_duration).abs() > 1e-6 {
+        // Simulated time is summed in f32 steps: 40 s comes out as 40.0000019.
+        if (r.summary.simulated_s - args.b_duration).abs() > 1e-3 {
             return Err(format!(
                 "{}: run {} lasted {} s, not --b-duration {}",
                 dir.display(),
@@ -466,7 +500,14 @@ fn evaluate(config: &Config, args: &Args, reference_b: Option<&Path>) -> Row {
             Err(e) => row.failures.push(format!("Swimmer B: {e}")),
         }
     }
-    if sim > 0.0 {
+    if args.cost_steps > 0 {
+        if row.failures.is_empty() {
+            match measure_cost(config, args.cost_steps) {
+                Ok(c) => row.cost = Some(c),
+                Err(e) => row.failures.push(format!("cost: {e}")),
+            }
+        }
+    } else if sim > 0.0 {
         row.cost = Some(wall / sim);
     }
     row
@@ -567,7 +608,7 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
         s,
         "# Speed against error\n\nReference: row 1 (the 20 m tank, dt 1 ms, liquidfun's per-step rules, r 0.125 m){}.\n\
          Swimmer B: {} starts of scenarios/tank_swimmer_b.ron (seed 1), {} s; gaits: {} s from rest, rates after 0.7 s.\n\
-         Cost: wall seconds per simulated second, mean over the configuration's runs, {} runs at a time.\n\
+         Cost: wall seconds per simulated second, {}.\n\
          Errors: |value − reference value|; B: mean distance between endpoints of the same start.\n\
          The dt and radius sweeps run Swimmer B in the cloud (reach 0.33) and the gaits in the cloud and in the 20 m tank; the 10 and 14 m tanks run the gaits only.\n",
         args.reference
@@ -576,7 +617,14 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
         args.starts,
         args.b_duration,
         args.gait_duration,
-        args.threads,
+        if args.cost_steps > 0 {
+            format!(
+                "of the synchronous gait from the origin, {} steps after its 0.7 s start, each configuration alone on one thread",
+                args.cost_steps
+            )
+        } else {
+            format!("mean over the configuration's runs, {} runs at a time", args.threads)
+        },
     );
     s += "| # | sweep | configuration | cost (s/s) | forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |\n";
     s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
