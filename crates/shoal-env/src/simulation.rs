@@ -123,6 +123,11 @@ impl Simulation {
     /// sets joint targets; the environment does its upkeep; the rigid narrow phase; the fluid
     /// against the bodies as they stand, its impulses going into body velocities; the rigid
     /// solve.
+    ///
+    /// Called from outside rayon's pool, each call enters the pool once (a thread hand-off:
+    /// about a fifth of a 1,400-particle cloud's step, measured with `cloud_probe`). For many
+    /// steps use [`run`](Self::run) or [`run_recorded`](crate::run_recorded), which enter
+    /// it once for all of them, or call `step` from inside `pool.install`.
     pub fn step(&mut self) -> EnvResult<()> {
         if rayon::current_thread_index().is_none() {
             // One entry into rayon's pool per step instead of one per parallel region of the
