@@ -31,13 +31,19 @@ struct Args {
     /// Chamber motors' torque limit, N m [default: JetSwimmerDef's].
     #[arg(long)]
     torque: Option<f32>,
+    /// Multiplies every mass of the swimmer (triangles and vertex circles): inertia's share of
+    /// the motion under drag.
+    #[arg(long, default_value_t = 1.0)]
+    mass_scale: f32,
 }
 
-fn jet(stroke: JetStroke, shape: StrokeShape, torque: Option<f32>) -> SwimmerSpec {
+fn jet(stroke: JetStroke, shape: StrokeShape, torque: Option<f32>, mass_scale: f32) -> SwimmerSpec {
     let default = JetSwimmerDef::default();
     SwimmerSpec::Jet {
         body: JetSwimmerDef {
             max_motor_torque: torque.unwrap_or(default.max_motor_torque),
+            triangle_mass: default.triangle_mass * mass_scale,
+            vertex_density: default.vertex_density * mass_scale,
             ..default
         },
         controller: JetController {
@@ -57,7 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fast_close = StrokeShape::Asymmetric {
         contraction_fraction: 0.25,
     };
-    let jet = |stroke, shape| jet(stroke, shape, args.torque);
+    let jet = |stroke, shape| jet(stroke, shape, args.torque, args.mass_scale);
     let mut runs = vec![
         ("straight_tank", jet(JetStroke::Both, sine), tank),
         ("right_chamber_tank", jet(JetStroke::RightOnly, sine), tank),
