@@ -12,13 +12,11 @@
 #[path = "common/mod.rs"]
 mod common;
 
-use common::{load_note, pool, time_blocks, warmed_swimmer_b, Tally};
-use criterion::Criterion;
+use common::{load_note, pool, quick_criterion, time_blocks, warmed_swimmer_b, Tally};
 use shoal::env::{
     DragDef, DragEnvironment, Environment, MobileTank, MobileTankDef, NoFluid, ParticleCloud,
     ParticleCloudDef, Tank, TankDef,
 };
-use std::time::Duration;
 
 /// Steps per criterion iteration.
 const BLOCK: u64 = 50;
@@ -43,11 +41,7 @@ const ENVIRONMENTS: [(&str, Build); 5] = [
 
 fn main() {
     let tally = Tally::default();
-    let mut c = Criterion::default()
-        .sample_size(10)
-        .warm_up_time(Duration::from_millis(500))
-        .measurement_time(Duration::from_secs(3))
-        .configure_from_args();
+    let mut c = quick_criterion(3);
     let mut particles = Vec::new();
     {
         // One thread, as the paper's single-core figures.

@@ -12,10 +12,9 @@
 #[path = "common/mod.rs"]
 mod common;
 
-use common::{load_note, pool, power_law, Tally};
-use criterion::Criterion;
+use common::{load_note, pool, power_law, quick_criterion, Tally};
 use shoal::particles::{scenes, SolverMode};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 const SIDES: [f32; 4] = [5.0, 10.0, 20.0, 40.0];
 const DT: f32 = 0.001;
@@ -23,11 +22,7 @@ const WARMUP_STEPS: usize = 200;
 
 fn main() {
     let tally = Tally::default();
-    let mut c = Criterion::default()
-        .sample_size(10)
-        .warm_up_time(Duration::from_millis(500))
-        .measurement_time(Duration::from_secs(3))
-        .configure_from_args();
+    let mut c = quick_criterion(3);
     let pool = pool(1);
     let mut counts = Vec::new();
     {

@@ -14,11 +14,10 @@
 #[path = "common/mod.rs"]
 mod common;
 
-use common::{load_note, pool, time_blocks, warmed_swimmer_b, Tally};
-use criterion::Criterion;
+use common::{load_note, pool, quick_criterion, time_blocks, warmed_swimmer_b, Tally};
 use rayon::prelude::*;
 use shoal::env::{Scenario, Tank, TankDef};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 const BLOCK: u64 = 50;
 const SET_RUNS: usize = 8;
@@ -26,11 +25,7 @@ const RUN_STEPS: u64 = 300;
 
 fn main() {
     let tally = Tally::default();
-    let mut c = Criterion::default()
-        .sample_size(10)
-        .warm_up_time(Duration::from_millis(500))
-        .measurement_time(Duration::from_secs(4))
-        .configure_from_args();
+    let mut c = quick_criterion(4);
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/cloud_swimmer_b.ron");
     let scenario = Scenario::load(path).expect("cloud scenario");
     {

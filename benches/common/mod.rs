@@ -33,6 +33,16 @@ pub fn warmed_swimmer_b(environment: Box<dyn Environment>) -> Simulation {
     sim
 }
 
+/// The short criterion configuration of the root benches (10 samples, 0.5 s warm-up,
+/// `measurement_s` of measurement), overridable from the command line.
+pub fn quick_criterion(measurement_s: u64) -> criterion::Criterion {
+    criterion::Criterion::default()
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(measurement_s))
+        .configure_from_args()
+}
+
 /// A rayon pool of `threads` workers.
 pub fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
