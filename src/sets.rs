@@ -197,23 +197,17 @@ pub fn read_path(dir: &Path, record: &RunRecord) -> RunnerResult<Vec<Vec2>> {
 
 /// The centre's path in a trajectory CSV written by [`shoal_env::Recorder`].
 pub fn read_csv_path(path: &Path) -> RunnerResult<Vec<Vec2>> {
-    let text = std::fs::read_to_string(path).map_err(|source| RunnerError::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
+    let text = read_text(path)?;
     let bad = |line: usize, why: &str| RunnerError::Mismatch {
         dir: path.display().to_string(),
         reason: format!("line {line}: {why}"),
     };
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let column = |name: &str| {
-        header
-            .iter()
-            .position(|h| *h == name)
-            .ok_or_else(|| bad(1, &format!("no `{name}` column")))
+    let ([cx, cy], lines) = columns(&text, ["center_x", "center_y"]);
+    let (cx, cy) = match (cx, cy) {
+        (Some(cx), Some(cy)) => (cx, cy),
+        (None, _) => return Err(bad(1, "no `center_x` column")),
+        (_, None) => return Err(bad(1, "no `center_y` column")),
     };
-    let (cx, cy) = (column("center_x")?, column("center_y")?);
     let mut points = Vec::new();
     for (i, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').collect();
@@ -226,6 +220,27 @@ pub fn read_csv_path(path: &Path) -> RunnerResult<Vec<Vec2>> {
         points.push(Vec2::new(value(cx)?, value(cy)?));
     }
     Ok(points)
+}
+
+/// The whole text of the file at `path`.
+fn read_text(path: &Path) -> RunnerResult<String> {
+    std::fs::read_to_string(path).map_err(|source| RunnerError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// The column of each of `names` in a CSV text's header line, and its data lines.
+fn columns<'t, const N: usize>(
+    text: &'t str,
+    names: [&str; N],
+) -> ([Option<usize>; N], std::str::Lines<'t>) {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    (
+        names.map(|name| header.iter().position(|h| *h == name)),
+        lines,
+    )
 }
 
 /// Draws every finished run of the set in `dir` on one plot with the source marked, like the
@@ -267,14 +282,8 @@ pub fn plot_runs(runs: &[Run], source: Vec2, title: &str, png: &Path) -> RunnerR
 pub fn particle_band(dir: &Path, summary: &SetSummary) -> RunnerResult<Option<(u64, u64, u64)>> {
     let mut band: Option<(u64, u64, u64)> = None;
     for r in &summary.runs {
-        let path = dir.join(&r.trajectory);
-        let text = std::fs::read_to_string(&path).map_err(|source| RunnerError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-        let Some(col) = header.iter().position(|h| *h == "particles") else {
+        let text = read_text(&dir.join(&r.trajectory))?;
+        let ([Some(col)], lines) = columns(&text, ["particles"]) else {
             continue;
         };
         for line in lines {
