@@ -68,10 +68,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             x.to_uppercase(),
             png.display()
         );
-        if let Some((lo, hi, first)) = particle_band(&dir, &summary)? {
+        if let Some(b) = particle_band(&dir, &summary)? {
             checks.push(format!(
-                "Swimmer {}: particle count {lo} to {hi} over every sample of every run (start {first})",
-                x.to_uppercase()
+                "Swimmer {}: particle count {} to {} over every sample of every run; within a run \
+                 {:+.1} % to {:+.1} % of its start",
+                x.to_uppercase(),
+                b.lowest,
+                b.highest,
+                100.0 * b.largest_fall,
+                100.0 * b.largest_rise
             ));
         }
         rows.push((format!("Swimmer {}, cloud", x.to_uppercase()), o));

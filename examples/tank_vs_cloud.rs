@@ -52,12 +52,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("cloud", &cloud_dir, &cloud_summary),
         ("mobile tank", &mobile_dir, &mobile_summary),
     ] {
-        if let Some((lo, hi, first)) = particle_band(dir, summary)? {
+        if let Some(b) = particle_band(dir, summary)? {
             report += &format!(
-                "\nParticle count in the {name} over every recorded sample of every run: {lo} to {hi} \
-                 (start {first}; {:+.1} % to {:+.1} %).\n",
-                100.0 * (lo as f64 / first as f64 - 1.0),
-                100.0 * (hi as f64 / first as f64 - 1.0)
+                "\nParticle count in the {name} over every recorded sample of every run: {} to {} \
+                 (within a run, {:+.1} % to {:+.1} % of its start).\n",
+                b.lowest,
+                b.highest,
+                100.0 * b.largest_fall,
+                100.0 * b.largest_rise
             );
         }
     }

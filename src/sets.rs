@@ -277,23 +277,46 @@ pub fn plot_runs(runs: &[Run], source: Vec2, title: &str, png: &Path) -> RunnerR
     Ok(())
 }
 
-/// Smallest and largest live particle count recorded in any run of the set in `dir` (the
-/// trajectories' `particles` column), and the count at the start of the first run.
-pub fn particle_band(dir: &Path, summary: &SetSummary) -> RunnerResult<Option<(u64, u64, u64)>> {
-    let mut band: Option<(u64, u64, u64)> = None;
+/// How a set's live particle count moved (the trajectories' `particles` column).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleBand {
+    /// Smallest count recorded in any run.
+    pub lowest: u64,
+    /// Largest count recorded in any run.
+    pub highest: u64,
+    /// Largest fall below a run's own starting count, as a fraction of it (≤ 0).
+    pub largest_fall: f64,
+    /// Largest rise above a run's own starting count, as a fraction of it (≥ 0).
+    pub largest_rise: f64,
+}
+
+/// The particle-count band of the runs of the set in `dir`; `None` if no run recorded counts.
+/// Runs start from different counts (the water removed from inside the swimmer depends on its
+/// pose), so falls and rises are taken against each run's own start.
+pub fn particle_band(dir: &Path, summary: &SetSummary) -> RunnerResult<Option<ParticleBand>> {
+    let mut band: Option<ParticleBand> = None;
     for r in &summary.runs {
         let text = read_text(&dir.join(&r.trajectory))?;
         let ([Some(col)], lines) = columns(&text, ["particles"]) else {
             continue;
         };
+        let mut start = None;
         for line in lines {
             let Some(n) = line.split(',').nth(col).and_then(|v| v.parse::<u64>().ok()) else {
                 continue;
             };
-            band = Some(match band {
-                None => (n, n, n),
-                Some((lo, hi, first)) => (lo.min(n), hi.max(n), first),
+            let n0 = *start.get_or_insert(n);
+            let change = (n as f64 - n0 as f64) / n0.max(1) as f64;
+            let b = band.get_or_insert(ParticleBand {
+                lowest: n,
+                highest: n,
+                largest_fall: 0.0,
+                largest_rise: 0.0,
             });
+            b.lowest = b.lowest.min(n);
+            b.highest = b.highest.max(n);
+            b.largest_fall = b.largest_fall.min(change);
+            b.largest_rise = b.largest_rise.max(change);
         }
     }
     Ok(band)
