@@ -2,7 +2,8 @@
 //! tank and under drag, plus a drag run with a stroke that closes faster than it opens. Prints
 //! speed and turning rate and writes one CSV trajectory per run.
 //!
-//! `cargo run --release --example jet_swimmer -- [--duration 10] [--out out/jet_swimmer] [--side 20]`
+//! `cargo run --release --example jet_swimmer -- [--duration 10] [--out out/jet_swimmer] [--side 20]
+//! [--torque N_M] [--drag-torque N_M] [--mass-scale K] [--only NAME]`
 
 use clap::Parser;
 use shoal::env::SwimmerSpec;
@@ -28,9 +29,16 @@ struct Args {
     /// Run only the runs whose name contains this (e.g. `drag`, `tank`).
     #[arg(long)]
     only: Option<String>,
-    /// Chamber motors' torque limit, N m [default: JetSwimmerDef's].
+    /// Chamber motors' torque limit in the tank runs, N m [default: JetSwimmerDef's, 500].
     #[arg(long)]
     torque: Option<f32>,
+    /// Chamber motors' torque limit in the drag runs, N m. The drag model resists a chamber
+    /// with about 34 ω² N m (ω its rate, rad/s: 10.6 at the sine's peak, twice that for the
+    /// fast close), so at 500 N m neither stroke follows its reference and both shrink to the
+    /// same torque-limited shape; at 1e5 N m the PI controller tracks both, as the paper's
+    /// controller is meant to.
+    #[arg(long, default_value_t = 1.0e5)]
+    drag_torque: f32,
     /// Multiplies every mass of the swimmer (triangles and vertex circles): inertia's share of
     /// the motion under drag.
     #[arg(long, default_value_t = 1.0)]
@@ -63,20 +71,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let fast_close = StrokeShape::Asymmetric {
         contraction_fraction: 0.25,
     };
+    let jet_drag = |stroke, shape| jet(stroke, shape, Some(args.drag_torque), args.mass_scale);
     let jet = |stroke, shape| jet(stroke, shape, args.torque, args.mass_scale);
     let mut runs = vec![
         ("straight_tank", jet(JetStroke::Both, sine), tank),
         ("right_chamber_tank", jet(JetStroke::RightOnly, sine), tank),
         ("left_chamber_tank", jet(JetStroke::LeftOnly, sine), tank),
-        ("straight_drag", jet(JetStroke::Both, sine), EnvChoice::Drag),
+        (
+            "straight_drag",
+            jet_drag(JetStroke::Both, sine),
+            EnvChoice::Drag,
+        ),
         (
             "right_chamber_drag",
-            jet(JetStroke::RightOnly, sine),
+            jet_drag(JetStroke::RightOnly, sine),
             EnvChoice::Drag,
         ),
         (
             "fast_close_drag",
-            jet(JetStroke::Both, fast_close),
+            jet_drag(JetStroke::Both, fast_close),
             EnvChoice::Drag,
         ),
     ];

@@ -17,6 +17,15 @@ pub struct DragDef {
     pub shape_coefficient: f32,
     /// `λ_N / λ_T` (10 in the paper, as for some swimming animals).
     pub normal_to_tangential: f32,
+    /// Rigid sub-steps per simulation step (8). The drag is explicit and the paper's rigid
+    /// solve has one iteration; at 1 ms the jet swimmer's 3 m arms sweep water at up to 30 m/s
+    /// and their drag impulse per step is comparable with their momentum, which one iteration
+    /// cannot resolve. Measured (`examples/jet_swimmer`, docs/reproduction.md): at one step per
+    /// ms the jet's symmetric stroke travels at 0.67 m/s and the fast close at 0.64 (wrong
+    /// order); sub-stepped to 0.125 ms both are within 1 % of their values at 0.0625 ms (0.54
+    /// and 1.15 m/s). The triangular swimmer is converged at 1 ms either way (within 5 %).
+    /// The controller still runs once per simulation step.
+    pub substeps: u32,
 }
 
 impl Default for DragDef {
@@ -25,6 +34,7 @@ impl Default for DragDef {
             density: 1.0,
             shape_coefficient: 1.0,
             normal_to_tangential: 10.0,
+            substeps: 8,
         }
     }
 }
@@ -165,6 +175,33 @@ pub struct DragEnvironment {
     faces: Vec<DragFace>,
 }
 
+/// Largest accepted [`DragDef::substeps`] (a 1 ms step cut to 1 µs).
+pub const MAX_DRAG_SUBSTEPS: u32 = 1000;
+
+impl DragDef {
+    /// Rejects non-positive or non-finite coefficients and sub-step counts outside
+    /// `1..=MAX_DRAG_SUBSTEPS`, naming the field.
+    pub fn validate(&self) -> crate::EnvResult<()> {
+        for (field, v) in [
+            ("DragDef.density", self.density),
+            ("DragDef.shape_coefficient", self.shape_coefficient),
+            ("DragDef.normal_to_tangential", self.normal_to_tangential),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(crate::error::invalid(field, v, "must be finite and > 0"));
+            }
+        }
+        if !(1..=MAX_DRAG_SUBSTEPS).contains(&self.substeps) {
+            return Err(crate::error::invalid(
+                "DragDef.substeps",
+                self.substeps,
+                "must be in 1..=1000",
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl DragEnvironment {
     /// A drag environment with coefficients `def`.
     pub fn new(def: DragDef) -> DragEnvironment {
@@ -185,8 +222,13 @@ impl crate::environment::Environment for DragEnvironment {
         world: &mut World,
         swimmer: &crate::swimmer::Swimmer,
     ) -> crate::EnvResult<()> {
+        self.def.validate()?;
         self.faces = swimmer.drag_faces(world);
         Ok(())
+    }
+
+    fn rigid_substeps(&self) -> u32 {
+        self.def.substeps
     }
 
     fn prepare_step(

@@ -19,6 +19,14 @@ pub trait Environment: Send {
     /// (restoring forces, deletions and injections, recycling).
     fn prepare_step(&mut self, world: &mut World, swimmer: &Swimmer, dt: f32) -> EnvResult<()>;
 
+    /// Rigid sub-steps per simulation step (1): an environment without particles may ask for
+    /// its forces and the rigid solve to run several times per step; `prepare_step` is then
+    /// called before each sub-step with the sub-step's length. Environments with a fluid must
+    /// keep 1 (the fluid steps once per rigid step, as in liquidfun).
+    fn rigid_substeps(&self) -> u32 {
+        1
+    }
+
     /// The particle fluid, if the environment has one.
     fn fluid(&self) -> Option<&ParticleSystem>;
 

@@ -96,6 +96,14 @@ impl Simulation {
         let mut world = World::new(Vec2::ZERO);
         let swimmer = Swimmer::build(swimmer, &mut world, center, heading)?;
         environment.setup(&mut world, &swimmer)?;
+        let substeps = environment.rigid_substeps();
+        if substeps == 0 || (substeps > 1 && environment.fluid().is_some()) {
+            return Err(invalid(
+                "environment.substeps",
+                substeps,
+                "must be 1 with a particle fluid, and at least 1 without",
+            ));
+        }
         let swimmer_bodies = swimmer.bodies();
         Ok(Simulation {
             world,
@@ -142,6 +150,19 @@ impl Simulation {
         let t = self.time() as f32;
         self.swimmer
             .control(&mut self.world, self.source, t, s.dt)?;
+        let substeps = self.environment.rigid_substeps();
+        if substeps > 1 {
+            // Only fluid-free environments sub-step (checked in `new`).
+            let h = s.dt / substeps as f32;
+            for _ in 0..substeps {
+                self.environment
+                    .prepare_step(&mut self.world, &self.swimmer, h)?;
+                self.world
+                    .step(h, s.velocity_iterations, s.position_iterations)?;
+            }
+            self.steps += 1;
+            return self.check_stable();
+        }
         self.environment
             .prepare_step(&mut self.world, &self.swimmer, s.dt)?;
         let step = self

@@ -206,17 +206,9 @@ impl Scenario {
                 let e = relocate(e, "MobileTankDef", "environment");
                 relocate_invalid(e, "ParticleSystemDef", "environment.water")
             })?,
-            EnvironmentDef::Drag(def) => {
-                finite_positive("environment.density", def.density as f64)?;
-                finite_positive(
-                    "environment.shape_coefficient",
-                    def.shape_coefficient as f64,
-                )?;
-                finite_positive(
-                    "environment.normal_to_tangential",
-                    def.normal_to_tangential as f64,
-                )?;
-            }
+            EnvironmentDef::Drag(def) => def
+                .validate()
+                .map_err(|e| relocate(e, "DragDef", "environment"))?,
             EnvironmentDef::NoFluid => {}
         }
         self.validate_controller()?;
