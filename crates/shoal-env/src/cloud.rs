@@ -193,20 +193,35 @@ impl ParticleCloudDef {
     }
 }
 
-/// Largest extent of the swimmer's fixtures (axis-aligned bounding box), m: its body length
-/// for sizing environments.
+/// The swimmer's length for sizing environments, m: the largest distance across its fixtures
+/// (their vertices and circles, skins included). Unlike an axis-aligned box this does not
+/// depend on the heading, so every start of a set gets the same amount of water (sized from
+/// the box, runs of one 40-start cloud set held between 1,234 and 1,444 particles).
 pub fn swimmer_length(world: &World, swimmer: &Swimmer) -> f32 {
-    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    let mut points: Vec<(Vec2, f32)> = Vec::new();
     for b in swimmer.bodies() {
+        let xf = world.body(b).transform();
         for &f in world.body(b).fixtures() {
-            let aabb = world.fixture(f).aabb();
-            lo = lo.min(aabb.lower);
-            hi = hi.max(aabb.upper);
+            match *world.fixture(f).shape() {
+                Shape::Circle(c) => points.push((xf.apply(c.center), c.radius)),
+                Shape::Polygon(ref p) => {
+                    points.extend(p.vertices().iter().map(|&v| (xf.apply(v), p.radius)))
+                }
+                Shape::Edge(e) => {
+                    points.push((xf.apply(e.v1), e.radius));
+                    points.push((xf.apply(e.v2), e.radius));
+                }
+            }
         }
     }
-    let d = hi - lo;
-    if d.is_finite() {
-        d.max_element()
+    let mut longest = 0.0f32;
+    for (i, &(a, ra)) in points.iter().enumerate() {
+        for &(b, rb) in &points[i + 1..] {
+            longest = longest.max(a.distance(b) + ra + rb);
+        }
+    }
+    if longest.is_finite() {
+        longest
     } else {
         0.0
     }
