@@ -6,7 +6,8 @@
 //!  [--b-duration 90] [--gait-duration 5] [--only env|dt|radius] [--reference DIR] [--threads 2]`
 //!
 //! Sweeps (each configuration differs from the reference in one thing):
-//! * `env`: the tank at 10, 14 and 20 m, the cloud at reach 0.33, 0.75 and 1.5 body lengths,
+//! * `env`: the tank at 10, 14 and 20 m, the cloud at reach 0.25 (the default), 0.33, 0.75 and
+//!   1.5 body lengths,
 //!   the mobile tank at reach 0.75, 1.5 and 2.5, drag;
 //! * `dt`: 0.5 and 2 ms, each with liquidfun's per-step rules and with the dt-consistent
 //!   scaling (`TimeScaling::PAPER`; at 1 ms both are the reference fluid, bit for bit; at 2 ms
@@ -272,14 +273,17 @@ fn sweeps() -> Vec<Config> {
     for side in [10.0, 14.0] {
         v.push(base("env", Kind::Tank(side), false));
     }
-    for reach in [0.33, 0.75, 1.5] {
+    for reach in [default_reach(), 0.33, 0.75, 1.5] {
         v.push(base("env", Kind::Cloud(reach), true));
     }
     for reach in [0.75, 1.5, 2.5] {
         v.push(base("env", Kind::Mobile(reach), true));
     }
     v.push(base("env", Kind::Drag, true));
-    for (kind, b) in [(Kind::Cloud(0.33), true), (Kind::Tank(20.0), false)] {
+    for (kind, b) in [
+        (Kind::Cloud(default_reach()), true),
+        (Kind::Tank(20.0), false),
+    ] {
         for dt in [0.0005, 0.002] {
             for physical in [false, true] {
                 v.push(Config {
@@ -296,7 +300,10 @@ fn sweeps() -> Vec<Config> {
             ..base("dt", kind, b)
         });
     }
-    for (kind, b) in [(Kind::Cloud(0.33), true), (Kind::Tank(20.0), false)] {
+    for (kind, b) in [
+        (Kind::Cloud(default_reach()), true),
+        (Kind::Tank(20.0), false),
+    ] {
         for radius in [0.1, 0.15] {
             v.push(Config {
                 radius,
@@ -305,12 +312,17 @@ fn sweeps() -> Vec<Config> {
         }
     }
     // The default cloud twice, differing only in float rounding.
-    v.push(base("floor", Kind::Cloud(0.33), true));
+    v.push(base("floor", Kind::Cloud(default_reach()), true));
     v.push(Config {
         liquidfun_order: true,
-        ..base("floor", Kind::Cloud(0.33), true)
+        ..base("floor", Kind::Cloud(default_reach()), true)
     });
     v
+}
+
+/// The default cloud's reach, body lengths (`ParticleCloudDef::default()`).
+fn default_reach() -> f32 {
+    ParticleCloudDef::default().reach_body_lengths
 }
 
 /// One gait's outcome, kept as `OUT/<config>/gait_<name>.json`.
@@ -610,7 +622,7 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
          Swimmer B: {} starts of scenarios/tank_swimmer_b.ron (seed 1), {} s; gaits: {} s from rest, rates after 0.7 s.\n\
          Cost: wall seconds per simulated second, {}.\n\
          Errors: |value − reference value|; B: mean distance between endpoints of the same start.\n\
-         The dt and radius sweeps run Swimmer B in the cloud (reach 0.33) and the gaits in the cloud and in the 20 m tank; the 10 and 14 m tanks run the gaits only.\n",
+         The dt and radius sweeps run Swimmer B in the default cloud (reach {}) and the gaits in the cloud and in the 20 m tank; the 10 and 14 m tanks run the gaits only.\n",
         args.reference
             .as_ref()
             .map_or(String::new(), |d| format!("; its B set from {}", d.display())),
@@ -625,6 +637,7 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
         } else {
             format!("mean over the configuration's runs, {} runs at a time", args.threads)
         },
+        default_reach(),
     );
     s += "| # | sweep | configuration | cost (s/s) | forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |\n";
     s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -653,7 +666,7 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
         );
     }
     let cloud_key = Config {
-        kind: Kind::Cloud(0.33),
+        kind: Kind::Cloud(default_reach()),
         ..REFERENCE
     }
     .key();

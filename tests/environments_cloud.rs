@@ -53,9 +53,9 @@ fn cloud_count_stays_in_band_and_centroid_follows_swimmer_a() {
         Box::new(cloud),
     );
     let start = s.sample().particles;
-    // The triangle is about 2.1 m across: 3.5 m side, created over 4.95 m, two groups of
-    // (4.95 / 0.1875)^2 less the swimmer's volume: about 1430 particles.
-    assert!((1300..1600).contains(&start), "start count {start}");
+    // The triangle is about 2.1 m across: 3.2 m side, created over 4.5 m, two groups of
+    // (4.5 / 0.1875)^2 less the swimmer's volume: about 1040 particles.
+    assert!((950..1150).contains(&start), "start count {start}");
     for step in 1..=2000 {
         s.step().unwrap();
         if step % 100 == 0 {

@@ -19,15 +19,19 @@ use shoal_rigid::{PolygonShape, Shape, World};
 #[serde(default, deny_unknown_fields)]
 pub struct ParticleCloudDef {
     /// Side of the confining square, m. `None` sizes it from the swimmer: its length plus
-    /// `reach_body_lengths` body lengths on each side (3.5 m for the 2.1 m triangle).
+    /// `reach_body_lengths` body lengths on each side (3.2 m for the 2.1 m triangle).
     pub side: Option<f32>,
-    /// Margin of the confining square beyond the swimmer on each side, body lengths (0.33).
+    /// Margin of the confining square beyond the swimmer on each side, body lengths (0.25).
     /// The weakly held water, created over `creation_area_ratio` times the square, spreads
-    /// past it: with the triangle its edge settles about 3.3 m from the centre, 1.35 body
-    /// lengths beyond the faces, near the 1.5 at which the swimmer's influence on the water
-    /// falls to almost nil (SPEC.md §2). It holds about 1,430 particles, a sixteenth of the
-    /// 20 m tank's, matching the paper's 16.5-fold speed-up; Swimmer B's chemotaxis is
-    /// measured at this and larger sizes in docs/accuracy.md.
+    /// past it: with the triangle its edge settles about 2.9 m from the centre, 0.9–1.1 body
+    /// lengths beyond the faces (the swimmer's influence on the water falls to almost nil at
+    /// about 1.5, SPEC.md §2). It holds about 1,040 particles, a twenty-second of the 20 m
+    /// tank's. Until the third session the default was 0.33 (a 3.5 m square, 1,440
+    /// particles, the edge 1.0–1.3 body lengths beyond the faces); over the paper's 40 starts
+    /// Swimmer B's chemotaxis is the same at both (40/40 reach the source and end within
+    /// 1.5 m of it; median final distance 0.63 m at 0.25, 0.69 m at 0.33), and 0.25 is 28 %
+    /// cheaper. What the smaller cloud costs in the open-loop gaits, and the other sizes, are
+    /// in docs/accuracy.md.
     pub reach_body_lengths: f32,
     /// Area the water is created over, as a multiple of the confining square's area (2: the
     /// paper confines the cloud to about half the area it is created in, to raise pressure).
@@ -51,7 +55,7 @@ pub struct ParticleCloudDef {
     /// The spring acts in the frame of the square, which moves with the swimmer, so water
     /// left behind at the trailing edge is pulled along and drags the cloud with the swimmer
     /// (the positive feedback of SPEC.md §2): with one exchange a step Swimmer C in the 3.5 m
-    /// cloud ends a median 690 m from the source after 90 s (7.7 m/s). Taking the push back
+    /// cloud (0.33 body lengths) ended a median 690 m from the source after 90 s (7.7 m/s). Taking the push back
     /// is no cure: swimmer and cloud then form a closed system whose centre of mass cannot
     /// move, the 0.25 kg of water cannot take up the 4.5 kg swimmer's momentum, and the
     /// synchronous gait stalls after 0.6 m (measured with `cloud_probe`). The open water the
@@ -96,7 +100,7 @@ impl Default for ParticleCloudDef {
     fn default() -> Self {
         ParticleCloudDef {
             side: None,
-            reach_body_lengths: 0.33,
+            reach_body_lengths: 0.25,
             creation_area_ratio: 2.0,
             groups: 2,
             restoring_stiffness: 1000.0,
@@ -262,8 +266,8 @@ impl VelocityAverage {
 ///     StepSettings::default(),
 /// )
 /// .unwrap();
-/// // Sized from the 2 m triangle: a 3.5 m square, water created over twice its area.
-/// assert!((1300..1600).contains(&sim.sample().particles));
+/// // Sized from the 2 m triangle: a 3.2 m square, water created over twice its area.
+/// assert!((950..1150).contains(&sim.sample().particles));
 /// ```
 pub struct ParticleCloud {
     /// Its definition.
