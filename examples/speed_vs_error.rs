@@ -709,7 +709,37 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    let _ = writeln!(
+        s,
+        "Pareto front (cost against all three errors at once, rows with B runs): rows {}.",
+        pareto_joint(&sc)
+            .iter()
+            .map(|i| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     s
+}
+
+/// Rows with every score that no other such row matches or beats in cost and in all three
+/// errors at once (strictly in one), by increasing cost: the settings a user might choose when
+/// B's endpoints, the gait's speed and its turn all matter.
+fn pareto_joint(sc: &[Scores]) -> Vec<usize> {
+    let pts: Vec<(usize, [f64; 4])> = sc
+        .iter()
+        .enumerate()
+        .filter_map(|(i, x)| Some((i, [x.0?, x.1?, x.2?, x.3?])))
+        .collect();
+    let dominates = |a: &[f64; 4], b: &[f64; 4]| {
+        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+    };
+    let mut front: Vec<(usize, [f64; 4])> = pts
+        .iter()
+        .copied()
+        .filter(|(i, p)| !pts.iter().any(|(j, q)| j != i && dominates(q, p)))
+        .collect();
+    front.sort_by(|a, b| a.1[0].total_cmp(&b.1[0]));
+    front.into_iter().map(|p| p.0).collect()
 }
 
 /// Rows no other row beats in both cost and `error` (lower is better), by increasing cost.
