@@ -110,7 +110,7 @@ impl Grid {
             // Keys and the chunk sorts in one parallel pass (one worker wake-up).
             self.order.resize(pos.len(), (0, 0));
             let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
-            if !(chunks_ok && nearly_sorted_insertion(&mut self.order)) {
+            if !(chunks_ok && join_sorted_chunks(&mut self.order, SORT_CHUNK)) {
                 // (key, old slot) pairs are unique, so every sort gives the same order.
                 self.order.par_sort_unstable();
             }
@@ -144,20 +144,7 @@ impl Grid {
 
     /// Cuts the sorted slots into strips, one per non-empty row.
     pub fn build_strips(&mut self) {
-        self.strip_bounds.clear();
-        let n = self.keys.len();
-        let mut start = 0usize;
-        while start < n {
-            self.strip_bounds.push(start as u32);
-            let next_row = key_row(self.keys[start]) + 1;
-            let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
-            start += self.keys[start..].partition_point(|&k| k < next_key);
-        }
-        self.strip_bounds.push(n as u32);
-        let strips = self.strip_bounds.len() - 1;
-        if self.strip_contacts.len() < strips {
-            self.strip_contacts.resize_with(strips, Vec::new);
-        }
+        build_strips(&self.keys, &mut self.strip_bounds, &mut self.strip_contacts);
     }
 
     pub fn strip_count(&self) -> usize {
@@ -181,6 +168,24 @@ impl Grid {
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
     pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, f: impl FnMut(usize)) {
         keys_in_box(&self.keys, lower, upper, inv_d, f);
+    }
+}
+
+/// [`Grid::build_strips`] on the grid's fields (so it can run beside other work).
+pub(crate) fn build_strips(keys: &[u64], bounds: &mut Vec<u32>, lists: &mut Vec<Vec<Contact>>) {
+    bounds.clear();
+    let n = keys.len();
+    let mut start = 0usize;
+    while start < n {
+        bounds.push(start as u32);
+        let next_row = key_row(keys[start]) + 1;
+        let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
+        start += keys[start..].partition_point(|&k| k < next_key);
+    }
+    bounds.push(n as u32);
+    let strips = bounds.len() - 1;
+    if lists.len() < strips {
+        lists.resize_with(strips, Vec::new);
     }
 }
 
@@ -216,10 +221,13 @@ pub(crate) fn keys_in_box(
     }
 }
 
-/// [`nearly_sorted_insertion`] on fixed-size chunks in parallel, then once over the whole
-/// (which only has to move the few pairs that straddle chunk boundaries).
+/// Slots per chunk of the parallel nearly-sorted sorts.
+const SORT_CHUNK: usize = 4096;
+
+/// [`nearly_sorted_insertion`] on fixed-size chunks in parallel, then
+/// [`join_sorted_chunks`].
 fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
-    const CHUNK: usize = 4096;
+    const CHUNK: usize = SORT_CHUNK;
     if v.len() <= 2 * CHUNK {
         return nearly_sorted_insertion(v);
     }
@@ -227,13 +235,44 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
         .par_chunks_mut(CHUNK)
         .map(nearly_sorted_insertion)
         .reduce(|| true, |a, b| a && b);
-    chunks_ok && nearly_sorted_insertion(v)
+    chunks_ok && join_sorted_chunks(v, CHUNK)
+}
+
+/// Sorts `v`, whose consecutive `chunk`-long pieces are each sorted, by insertion from each
+/// piece boundary: only pairs out of place across a boundary move, and a piece is left as soon
+/// as one of its pairs is already in place (the prefix before it is sorted, so the rest of the
+/// piece is too). Gives up like [`nearly_sorted_insertion`].
+fn join_sorted_chunks(v: &mut [(u64, u32)], chunk: usize) -> bool {
+    let mut budget = 4 * v.len() + 64;
+    let mut sorted_to = chunk.min(v.len());
+    let mut boundary = chunk;
+    while boundary < v.len() {
+        let mut i = sorted_to.max(boundary);
+        while i < v.len() && v[i - 1] > v[i] {
+            let x = v[i];
+            let mut j = i;
+            while j > 0 && v[j - 1] > x {
+                v[j] = v[j - 1];
+                j -= 1;
+            }
+            v[j] = x;
+            let moved = i - j;
+            if moved > budget {
+                return false;
+            }
+            budget -= moved;
+            i += 1;
+        }
+        sorted_to = i;
+        boundary += chunk;
+    }
+    true
 }
 
 /// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
 /// chunks of it, in parallel; false if some chunk gave up.
 fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
-    const CHUNK: usize = 4096;
+    const CHUNK: usize = SORT_CHUNK;
     order
         .par_chunks_mut(CHUNK)
         .zip(pos.par_chunks(CHUNK))
@@ -316,6 +355,33 @@ impl NeighbourGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn joined_chunks_equal_a_full_sort() {
+        // Pieces of 8, each sorted, with pairs displaced across one and several boundaries
+        // (a pair moving two pieces back exercises an insertion running past a boundary).
+        let mut rng = 12345u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            rng >> 33
+        };
+        for len in [1usize, 7, 8, 9, 40, 63] {
+            let mut v: Vec<(u64, u32)> = (0..len).map(|i| (10 * i as u64, i as u32)).collect();
+            for _ in 0..len / 3 {
+                let i = next() as usize % len;
+                v[i].0 = v[i].0.saturating_sub(next() % 200);
+            }
+            for piece in v.chunks_mut(8) {
+                piece.sort_unstable();
+            }
+            let mut expected = v.clone();
+            expected.sort_unstable();
+            assert!(join_sorted_chunks(&mut v, 8));
+            assert_eq!(v, expected, "len {len}");
+        }
+    }
 
     #[test]
     fn key_matches_liquidfun_tag_order_inside_window() {

@@ -26,6 +26,7 @@ impl Grid {
                 inv_d,
                 sq_d,
                 out,
+                &mut NoWeights,
             );
         };
         let lists = &mut self.strip_contacts[..strips];
@@ -38,8 +39,9 @@ impl Grid {
         self.high_water = self.high_water.max(longest);
     }
 
-    /// [`Grid::find_contacts`] that also sums the contact weights into `weight` while each
-    /// row's fresh list is still in cache, all rows at once. Jobs of `strips::CHUNK` rows
+    /// [`Grid::find_contacts`] that also sums the contact weights into `weight` as the
+    /// contacts are found (no second pass over the lists, and no branch at the end of each
+    /// particle's run of contacts), all rows at once. Jobs of `strips::CHUNK` rows
     /// run in parallel; a job's contacts reaching into the next job's first row are summed
     /// in a carry buffer and added after the pass. The jobs are fixed by the strips alone, so
     /// the contact lists are `find_contacts`'s and every weight is summed in the same order,
@@ -75,20 +77,19 @@ impl Grid {
                 out.reserve(room);
                 let s = piece.strip + j;
                 let (start, stop) = (bounds[s] as usize, bounds[s + 1] as usize);
-                find_range(keys, pos, start, stop, inv_d, sq_d, out);
-                if j == last && !carry.is_empty() {
+                let last_row = j == last && !carry.is_empty();
+                if last_row {
                     let next = (bounds[(s + 2).min(strips)] as usize) - end;
                     carry[..next].fill(0.0);
-                    sum_weights(out, off, w, |w, b, x| {
-                        if b < end {
-                            w[b - off] += x;
-                        } else {
-                            carry[b - end] += x;
-                        }
-                    });
-                } else {
-                    sum_weights(out, off, w, |w, b, x| w[b - off] += x);
                 }
+                let mut sink = JobWeights {
+                    w: &mut *w,
+                    off,
+                    carry: &mut *carry,
+                    end,
+                    bottom_in_carry: last_row,
+                };
+                find_range(keys, pos, start, stop, inv_d, sq_d, out, &mut sink);
             }
             // Only the first row still waits for its carry (none comes into row 0).
             let from = if piece.strip == 0 {
@@ -121,27 +122,79 @@ impl Grid {
     }
 }
 
-/// Adds each contact's weight to both ends, `a` through `w` (slot `a - off`) and `b` through
-/// `add_b`. Contacts sharing `a` are consecutive: w[a] stays in a register over its run (the
-/// same additions in the same order as through memory).
-#[inline(always)]
-fn sum_weights(
-    list: &[Contact],
+/// Where [`find_range`] sums the weights of the contacts it keeps, as they are found: the
+/// same additions in the same order as a pass over the finished list (each slot gets the
+/// contacts naming it in list order; a particle's own sum stays in a register over its run).
+/// Missed candidates add `0.0`, which changes no sum (sums start at `+0.0` and never become
+/// `-0.0`).
+trait WeightSink {
+    /// False for the plain search (no weights).
+    const ON: bool;
+    /// Weight sum of `a` so far.
+    fn get(&self, a: usize) -> f32;
+    /// Stores the weight sum of `a`.
+    fn set(&mut self, a: usize, w: f32);
+    /// Adds `x[k]` to slot `b + k` (`bottom`: the candidates are in the next row); lanes
+    /// that lie outside the sink are zero.
+    fn add4(&mut self, bottom: bool, b: usize, x: [f32; 4]);
+}
+
+/// The plain search.
+struct NoWeights;
+
+impl WeightSink for NoWeights {
+    const ON: bool = false;
+    #[inline(always)]
+    fn get(&self, _: usize) -> f32 {
+        0.0
+    }
+    #[inline(always)]
+    fn set(&mut self, _: usize, _: f32) {}
+    #[inline(always)]
+    fn add4(&mut self, _: bool, _: usize, _: [f32; 4]) {}
+}
+
+/// A [`Grid::find_contacts_weighted`] job's weights (slots from `off`), and the carry into the
+/// next job's first row (slots from `end`), which receives the next-row contacts of the job's
+/// last row.
+struct JobWeights<'a> {
+    w: &'a mut [f32],
     off: usize,
-    w: &mut [f32],
-    mut add_b: impl FnMut(&mut [f32], usize, f32),
-) {
-    let mut i = 0;
-    while i < list.len() {
-        let a = list[i].a;
-        let mut wa = w[a as usize - off];
-        while i < list.len() && list[i].a == a {
-            let c = &list[i];
-            wa += c.weight;
-            add_b(w, c.b as usize, c.weight);
-            i += 1;
+    carry: &'a mut [f32],
+    end: usize,
+    bottom_in_carry: bool,
+}
+
+#[inline(always)]
+fn add4_into(dst: &mut [f32], i: usize, x: [f32; 4]) {
+    if let Some(d) = dst.get_mut(i..i + 4) {
+        for (d, x) in d.iter_mut().zip(x) {
+            *d += x;
         }
-        w[a as usize - off] = wa;
+    } else {
+        for (d, x) in dst.iter_mut().skip(i).zip(x) {
+            *d += x;
+        }
+    }
+}
+
+impl WeightSink for JobWeights<'_> {
+    const ON: bool = true;
+    #[inline(always)]
+    fn get(&self, a: usize) -> f32 {
+        self.w[a - self.off]
+    }
+    #[inline(always)]
+    fn set(&mut self, a: usize, w: f32) {
+        self.w[a - self.off] = w;
+    }
+    #[inline(always)]
+    fn add4(&mut self, bottom: bool, b: usize, x: [f32; 4]) {
+        if bottom && self.bottom_in_carry {
+            add4_into(self.carry, b - self.end, x);
+        } else {
+            add4_into(self.w, b - self.off, x);
+        }
     }
 }
 
@@ -150,7 +203,7 @@ fn sum_weights(
 /// it passed (`q < d²`), so the list equals liquidfun's exactly.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn add_contacts(
+fn add_contacts<S: WeightSink>(
     pa: Vec2,
     a: usize,
     pos: &[Vec2],
@@ -159,6 +212,9 @@ fn add_contacts(
     inv_d: f32,
     sq_d: f32,
     out: &mut Vec<Contact>,
+    sink: &mut S,
+    bottom: bool,
+    wa: &mut f32,
 ) {
     if first >= end {
         return;
@@ -177,8 +233,14 @@ fn add_contacts(
         unsafe {
             while j + 4 <= pos.len() && j < end {
                 let lanes = (end - j).min(4);
-                let kept =
+                let (kept, wm) =
                     simd4::contacts(pa, a, pos, j, lanes, inv_d, sq_d, spare.add(len - base));
+                if S::ON {
+                    for x in wm {
+                        *wa += x;
+                    }
+                    sink.add4(bottom, j, wm);
+                }
                 len += kept;
                 j += lanes;
             }
@@ -201,7 +263,12 @@ fn add_contacts(
                 .add(len - base)
                 .write(std::mem::MaybeUninit::new(contact))
         };
-        len += (q < sq_d) as usize;
+        let hit = q < sq_d;
+        if S::ON && hit {
+            *wa += contact.weight;
+            sink.add4(bottom, j, [contact.weight, 0.0, 0.0, 0.0]);
+        }
+        len += hit as usize;
         j += 1;
     }
     // SAFETY: every contact below `len` was written above (or was already initialised).
@@ -233,7 +300,7 @@ mod simd4 {
         inv_d: f32,
         sq_d: f32,
         dst: *mut MaybeUninit<Contact>,
-    ) -> usize {
+    ) -> (usize, [f32; 4]) {
         debug_assert!(j + 4 <= pos.len() && lanes <= 4);
         unsafe {
             let p = pos.as_ptr().add(j) as *const f32;
@@ -244,10 +311,8 @@ mod simd4 {
             let dx = _mm_sub_ps(xs, _mm_set1_ps(pa.x));
             let dy = _mm_sub_ps(ys, _mm_set1_ps(pa.y));
             let q = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
-            let hits = _mm_movemask_ps(_mm_cmplt_ps(q, _mm_set1_ps(sq_d))) & ((1 << lanes) - 1);
-            if hits == 0 {
-                return 0;
-            }
+            let inside = _mm_cmplt_ps(q, _mm_set1_ps(sq_d));
+            let hits = _mm_movemask_ps(inside) & ((1 << lanes) - 1);
             let xhalf = _mm_mul_ps(_mm_set1_ps(0.5), q);
             let bits = _mm_sub_epi32(
                 _mm_set1_epi32(0x5f37_59df),
@@ -262,6 +327,12 @@ mod simd4 {
                 _mm_set1_ps(1.0),
                 _mm_mul_ps(_mm_mul_ps(q, y), _mm_set1_ps(inv_d)),
             );
+            // The weights of the kept lanes, zero elsewhere (dropped by the plain search).
+            let mut wm = [0f32; 4];
+            let lane = _mm_set_epi32(3, 2, 1, 0);
+            let live = _mm_cmplt_epi32(lane, _mm_set1_epi32(lanes as i32));
+            let keep = _mm_and_ps(inside, _mm_castsi128_ps(live));
+            _mm_storeu_ps(wm.as_mut_ptr(), _mm_and_ps(w, keep));
             let nx = _mm_mul_ps(y, dx);
             let ny = _mm_mul_ps(y, dy);
             let (mut wv, mut xv, mut yv) = ([0f32; 4], [0f32; 4], [0f32; 4]);
@@ -279,14 +350,15 @@ mod simd4 {
                 dst.add(kept).write(MaybeUninit::new(c));
                 kept += ((hits >> lane) & 1) as usize;
             }
-            kept
+            (kept, wm)
         }
     }
 }
 
 /// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
 /// neighbours in the next row between one diameter left and right.
-fn find_range(
+#[allow(clippy::too_many_arguments)]
+fn find_range<S: WeightSink>(
     keys: &[u64],
     pos: &[Vec2],
     start: usize,
@@ -294,6 +366,7 @@ fn find_range(
     inv_d: f32,
     sq_d: f32,
     out: &mut Vec<Contact>,
+    sink: &mut S,
 ) {
     let n = keys.len();
     if start >= end {
@@ -315,7 +388,20 @@ fn find_range(
         while right_end < n && keys[right_end] <= right {
             right_end += 1;
         }
-        add_contacts(pa, a, pos, a + 1, right_end, inv_d, sq_d, out);
+        let mut wa = sink.get(a);
+        add_contacts(
+            pa,
+            a,
+            pos,
+            a + 1,
+            right_end,
+            inv_d,
+            sq_d,
+            out,
+            sink,
+            false,
+            &mut wa,
+        );
         let bottom_left = ka + BOTTOM_LEFT;
         for _ in 0..2 {
             c += keys.get(c).is_some_and(|&k| k < bottom_left) as usize;
@@ -331,6 +417,11 @@ fn find_range(
         while bottom_end < n && keys[bottom_end] <= bottom_right {
             bottom_end += 1;
         }
-        add_contacts(pa, a, pos, c, bottom_end, inv_d, sq_d, out);
+        add_contacts(
+            pa, a, pos, c, bottom_end, inv_d, sq_d, out, sink, true, &mut wa,
+        );
+        if S::ON {
+            sink.set(a, wa);
+        }
     }
 }

@@ -347,10 +347,15 @@ impl ParticleSystem {
             parallel,
             ties,
         );
-        let (order, keys) = (&self.grid.order, &mut self.grid.keys);
-        // The keys are split out alongside the gathers (one parallel region for both).
-        self.parts
-            .permute(order, parallel, || Grid::extract_keys(order, keys));
+        let g = &mut self.grid;
+        let (order, keys) = (&g.order, &mut g.keys);
+        let (bounds, lists) = (&mut g.strip_bounds, &mut g.strip_contacts);
+        // The keys are split out and cut into strips alongside the gathers (one parallel
+        // region for all).
+        self.parts.permute(order, parallel, || {
+            Grid::extract_keys(order, keys);
+            crate::grid::build_strips(keys, bounds, lists);
+        });
     }
 
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
@@ -382,7 +387,6 @@ impl ParticleSystem {
                 return Ok(());
             }
             let t_sort = clock.lap();
-            self.grid.build_strips();
             let parts = &mut self.parts;
             let (pos, w, h) = (&parts.pos, &mut parts.weight, &mut parts.pressure);
             let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
