@@ -1,9 +1,9 @@
 //! Particle–body interaction: liquidfun's `UpdateBodyContacts` (§5) and the anti-tunnelling
 //! `SolveCollision` (§7).
 
-use crate::bodies::FluidBodies;
+use crate::bodies::{FluidBodies, FluidBody, FluidFixture};
 use crate::config::StepConsts;
-use crate::grid::{keys_in_box, Grid};
+use crate::grid::{keys_in_box, Grid, KeyWindow};
 use crate::storage::Particles;
 use glam::Vec2;
 use rayon::prelude::*;
@@ -98,21 +98,30 @@ pub(crate) fn update_body_contacts(
 }
 
 /// Particles inside some fixture's [`solve_collision`] search box: a flag per slot (all false
-/// between steps) and the flagged slots. The parallel mode moves every other particle before
-/// `SolveCollision`, which cannot touch them.
+/// between steps) and the flagged slots, with each fixture's search window. The parallel mode
+/// moves every other particle in the damping pass, and these ones there too after their
+/// `SolveCollision` (see [`NearPass`]).
 #[derive(Default)]
 pub(crate) struct NearFixtures {
     pub flag: Vec<bool>,
     pub list: Vec<u32>,
+    /// Search window of each fixture, in fixture order.
+    pub windows: Vec<KeyWindow>,
+    /// Particles whose collision waits for the swept box of all particles (see
+    /// [`NearPass::collide`]).
+    pub deferred: std::sync::Mutex<Vec<u32>>,
 }
 
 impl NearFixtures {
     /// Flags the particles of every fixture's search box (`keys` sorted, one per slot).
     pub fn mark(&mut self, keys: &[u64], bodies: &FluidBodies, inv_d: f32) {
         self.flag.resize(keys.len(), false);
+        self.windows.clear();
         let (flag, list) = (&mut self.flag, &mut self.list);
         for fixture in bodies.fixtures() {
             let aabb = fixture.aabb();
+            self.windows
+                .push(KeyWindow::of_box(aabb.lower, aabb.upper, inv_d));
             keys_in_box(keys, aabb.lower, aabb.upper, inv_d, |a| {
                 if !flag[a] {
                     flag[a] = true;
@@ -129,6 +138,138 @@ impl NearFixtures {
         }
         self.list.clear();
     }
+}
+
+/// The parallel mode's [`solve_collision`], one particle at a time as the damping pass
+/// finishes it. liquidfun skips a fixture whose fat box misses the swept box of all particles,
+/// which is known only after that pass; a particle's own swept box lies inside it, so when
+/// that box meets the fixture's the fixture is not skipped, and when it does not the ray
+/// (start and end outside the fat box) misses anyway, unless the first sub-step's carried ray
+/// start makes it hit: only then does the particle wait ([`NearFixtures::deferred`]) for
+/// [`collide_deferred`]. Either way each particle gets exactly `solve_collision`'s result.
+pub(crate) struct NearPass<'a> {
+    pub flag: &'a [bool],
+    pub windows: &'a [KeyWindow],
+    pub fixtures: &'a [FluidFixture],
+    pub bodies: &'a [FluidBody],
+    pub keys: &'a [u64],
+    pub first_iteration: bool,
+    pub deferred: &'a std::sync::Mutex<Vec<u32>>,
+}
+
+impl NearPass<'_> {
+    /// `SolveCollision` for the particle in `slot` at `ap` with velocity `v` and pending
+    /// force `force`. Returns whether a force was added, or `None` (nothing changed) if the
+    /// particle was deferred.
+    pub fn collide(
+        &self,
+        slot: usize,
+        ap: Vec2,
+        v: &mut Vec2,
+        force: &mut Vec2,
+        k: &StepConsts,
+    ) -> Option<bool> {
+        let key = self.keys[slot];
+        let p2 = ap + k.dt * *v;
+        let own = Aabb::new(ap.min(p2), ap.max(p2));
+        let (mut nv, mut nf, mut any) = (*v, *force, false);
+        for (fixture, window) in self.fixtures.iter().zip(self.windows) {
+            if !window.contains(key) {
+                continue;
+            }
+            let body = &self.bodies[fixture.body as usize];
+            let hit = ray_step(fixture, body, k, self.first_iteration, ap, nv);
+            if !fixture.fat_aabb().overlaps(&own) {
+                if hit.is_some() {
+                    let mut d = self.deferred.lock().unwrap_or_else(|e| e.into_inner());
+                    d.push(slot as u32);
+                    return None;
+                }
+                continue;
+            }
+            if let Some((v, f)) = hit {
+                nv = v;
+                if f.x != 0.0 || f.y != 0.0 {
+                    nf += f;
+                    any = true;
+                }
+            }
+        }
+        (*v, *force) = (nv, nf);
+        Some(any)
+    }
+}
+
+/// [`solve_collision`] and the position update for the particles [`NearPass::collide`]
+/// deferred, once the swept box `query` of all particles is known.
+pub(crate) fn collide_deferred(
+    parts: &mut Particles,
+    keys: &[u64],
+    near: &NearFixtures,
+    bodies: &FluidBodies,
+    k: &StepConsts,
+    first_iteration: bool,
+    query: &Aabb,
+) {
+    let mut deferred = near.deferred.lock().unwrap_or_else(|e| e.into_inner());
+    for &a in deferred.iter() {
+        let a = a as usize;
+        let fixtures = bodies.fixtures().iter().zip(&near.windows);
+        for (fixture, window) in fixtures {
+            if !fixture.fat_aabb().overlaps(query) || !window.contains(keys[a]) {
+                continue;
+            }
+            let body = &bodies.bodies()[fixture.body as usize];
+            if let Some((v, f)) = ray_step(
+                fixture,
+                body,
+                k,
+                first_iteration,
+                parts.pos[a],
+                parts.vel[a],
+            ) {
+                parts.vel[a] = v;
+                if f.x != 0.0 || f.y != 0.0 {
+                    parts.force[a] += f;
+                    parts.has_force = true;
+                }
+            }
+        }
+        parts.pos[a] += k.dt * parts.vel[a];
+    }
+    deferred.clear();
+}
+
+/// One fixture's `SolveCollision` on a particle at `ap` moving at `av`: if the step crosses
+/// the surface, the new velocity (stopping `b2_linearSlop` in front of it) and the removed
+/// momentum parked as force.
+#[inline]
+fn ray_step(
+    fixture: &FluidFixture,
+    body: &FluidBody,
+    k: &StepConsts,
+    first_iteration: bool,
+    ap: Vec2,
+    av: Vec2,
+) -> Option<(Vec2, Vec2)> {
+    // Even for a resting body liquidfun maps the point through xf0⁻¹ and xf, which
+    // rounds; doing the same keeps wall clamps bit-faithful.
+    let p1 = if first_iteration {
+        carried_start(&fixture.shape, body, ap)
+    } else {
+        ap
+    };
+    let input = RayCastInput {
+        p1,
+        p2: ap + k.dt * av,
+        max_fraction: 1.0,
+    };
+    let hit = fixture.shape.ray_cast(&input, &body.transform)?;
+    let n = hit.normal;
+    let t = hit.fraction;
+    let p = (1.0 - t) * input.p1 + t * input.p2 + LINEAR_SLOP * n;
+    let v = k.inv_dt * (p - ap);
+    Some((v, k.inv_dt * k.particle_mass * (av - v)))
 }
 
 /// liquidfun's `SolveCollision`: a particle whose step would cross a fixture surface is stopped
@@ -156,7 +297,6 @@ pub(crate) fn solve_collision(
         }
         Aabb::new(lo, hi)
     });
-    let particle_mass = k.particle_mass;
     for fixture in bodies.fixtures() {
         if !fixture.fat_aabb().overlaps(&query) {
             continue;
@@ -166,27 +306,8 @@ pub(crate) fn solve_collision(
         let (pos, vel, force) = (&parts.pos, &mut parts.vel, &mut parts.force);
         let mut any_force = false;
         grid.for_each_in_box(aabb.lower, aabb.upper, k.inv_diameter, |a| {
-            let ap = pos[a];
-            let av = vel[a];
-            // Even for a resting body liquidfun maps the point through xf0⁻¹ and xf, which
-            // rounds; doing the same keeps wall clamps bit-faithful.
-            let p1 = if first_iteration {
-                carried_start(&fixture.shape, body, ap)
-            } else {
-                ap
-            };
-            let input = RayCastInput {
-                p1,
-                p2: ap + k.dt * av,
-                max_fraction: 1.0,
-            };
-            if let Some(hit) = fixture.shape.ray_cast(&input, &body.transform) {
-                let n = hit.normal;
-                let t = hit.fraction;
-                let p = (1.0 - t) * input.p1 + t * input.p2 + LINEAR_SLOP * n;
-                let v = k.inv_dt * (p - ap);
+            if let Some((v, f)) = ray_step(fixture, body, k, first_iteration, pos[a], vel[a]) {
                 vel[a] = v;
-                let f = k.inv_dt * particle_mass * (av - v);
                 if f.x != 0.0 || f.y != 0.0 {
                     force[a] += f;
                     any_force = true;

@@ -189,6 +189,37 @@ pub(crate) fn build_strips(keys: &[u64], bounds: &mut Vec<u32>, lists: &mut Vec<
     }
 }
 
+/// The keys [`keys_in_box`] visits for one box, as a membership test.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct KeyWindow {
+    row_lo: i64,
+    row_hi: i64,
+    x_lo: u64,
+    x_hi: u64,
+}
+
+impl KeyWindow {
+    /// The window of the box `[lower, upper]` grown by one diameter (as in `keys_in_box`).
+    pub fn of_box(lower: Vec2, upper: Vec2, inv_d: f32) -> KeyWindow {
+        let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
+        let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
+        KeyWindow {
+            row_lo: row_field(ly),
+            row_hi: row_field(uy),
+            x_lo: (x_field(lx) + FIELD_BIAS) as u64 & 0xffff_ffff,
+            x_hi: (x_field(ux) + FIELD_BIAS) as u64 & 0xffff_ffff,
+        }
+    }
+
+    /// True when `keys_in_box` visits `key`.
+    #[inline]
+    pub fn contains(&self, key: u64) -> bool {
+        let row = key_row(key);
+        let x = key & 0xffff_ffff;
+        row >= self.row_lo && row <= self.row_hi && x >= self.x_lo && x <= self.x_hi
+    }
+}
+
 /// [`Grid::for_each_in_box`] over sorted `keys`.
 pub(crate) fn keys_in_box(
     keys: &[u64],
@@ -380,6 +411,35 @@ mod tests {
             expected.sort_unstable();
             assert!(join_sorted_chunks(&mut v, 8));
             assert_eq!(v, expected, "len {len}");
+        }
+    }
+
+    #[test]
+    fn key_window_holds_exactly_the_keys_the_box_search_visits() {
+        // A lattice crossing the box edges at 1/7 d steps, boxes with edges on and off it,
+        // far from the origin too: membership must agree key for key.
+        let inv_d = 4.0;
+        for origin in [Vec2::ZERO, Vec2::new(10_000.0, -10_000.0)] {
+            let mut keys: Vec<u64> = (0..60)
+                .flat_map(|i| (0..60).map(move |j| (i, j)))
+                .map(|(i, j)| {
+                    let p = origin + Vec2::new(i as f32, j as f32) * (0.25 / 7.0);
+                    key_of_scaled(inv_d * p.x, inv_d * p.y)
+                })
+                .collect();
+            keys.sort_unstable();
+            for (lo, hi) in [(0.3f32, 1.2f32), (0.25, 0.5), (-0.2, 0.9)] {
+                let (lower, upper) = (origin + Vec2::splat(lo), origin + Vec2::new(hi, lo + 0.4));
+                let mut visited = vec![false; keys.len()];
+                keys_in_box(&keys, lower, upper, inv_d, |i| visited[i] = true);
+                let window = KeyWindow::of_box(lower, upper, inv_d);
+                let inside: Vec<bool> = keys.iter().map(|&k| window.contains(k)).collect();
+                assert!(
+                    visited.iter().any(|&v| v),
+                    "box {lo}..{hi} visits something"
+                );
+                assert_eq!(visited, inside, "box {lo}..{hi} at {origin}");
+            }
         }
     }
 

@@ -1,9 +1,9 @@
 //! The velocity stages of one sub-step for plain water, in liquidfun's order (ALGORITHM.md §2,
 //! §4, §6): weights, pending force, gravity, pressure, damping, velocity limit, integration.
 
-use crate::bodies::FluidBody;
+use crate::bodies::{FluidBody, FluidFixture};
 use crate::config::{SolverMode, StepConsts, MIN_PARTICLE_WEIGHT};
-use crate::coupling::BodyContact;
+use crate::coupling::{BodyContact, NearFixtures, NearPass};
 use crate::grid::{Contact, Grid};
 use crate::math::{b2_max, b2_min};
 use crate::storage::Particles;
@@ -23,27 +23,37 @@ where
 {
     // Unit entries: no second array (a `Vec<()>` never allocates).
     let mut units = vec![(); data.len()];
-    let none = |_: usize, _: &mut [T], _: &mut [()]| {};
-    contact_pass_then(grid, mode, data, &mut units, interleave, f, none);
+    let mut units2 = vec![(); data.len()];
+    let none = |_: usize, _: &mut [T], _: &mut [()], _: &mut [()]| {};
+    contact_pass_then(
+        grid,
+        mode,
+        data,
+        (&mut units, &mut units2),
+        interleave,
+        f,
+        none,
+    );
 }
 
-/// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
-/// touches it any more (in the parallel mode while its rows are still in cache, in the same
-/// parallel pass; `aux` is a second per-particle array as long as `data`). `finish` must
-/// treat particles independently.
-fn contact_pass_then<T, A, F, G>(
+/// [`contact_pass`], then `finish(first_slot, data, aux, aux2)` on every particle once no
+/// contact touches it any more (in the parallel mode while its rows are still in cache, in the
+/// same parallel pass; `aux` and `aux2` are more per-particle arrays as long as `data`).
+/// `finish` must treat particles independently.
+fn contact_pass_then<T, A, B, F, G>(
     grid: &Grid,
     mode: SolverMode,
     data: &mut [T],
-    aux: &mut [A],
+    (aux, aux2): (&mut [A], &mut [B]),
     interleave: bool,
     f: F,
     finish: G,
 ) where
     T: Send + Copy,
     A: Send,
+    B: Send,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
-    G: Fn(usize, &mut [T], &mut [A]) + Sync,
+    G: Fn(usize, &mut [T], &mut [A], &mut [B]) + Sync,
 {
     let strips = grid.strip_count();
     match mode {
@@ -51,11 +61,11 @@ fn contact_pass_then<T, A, F, G>(
             for list in &grid.strip_contacts[..strips] {
                 run_list(list, 0, data, &f);
             }
-            finish(0, data, aux);
+            finish(0, data, aux, aux2);
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
-            let job = |s: usize, offset: usize, piece: &mut [T], _: &mut [A]| {
+            let job = |s: usize, offset: usize, piece: &mut [T], _: &mut [A], _: &mut [B]| {
                 let list = |j: usize| {
                     let t = s + 2 * j;
                     if t < strips {
@@ -75,17 +85,18 @@ fn contact_pass_then<T, A, F, G>(
                     }
                 }
             };
-            for_parity(data, aux, &grid.strip_bounds, 0, &job);
+            let bounds = &grid.strip_bounds;
+            for_parity(data, aux, aux2, bounds, 0, &job);
             // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
             // done in the first phase and their last contacts (from the row below) are in
             // this job, so all of them are final when it ends. Only row 0 is in no such job.
-            let last = |s: usize, offset: usize, piece: &mut [T], aux: &mut [A]| {
-                job(s, offset, piece, aux);
-                finish(offset, piece, aux);
+            let last = |s: usize, offset: usize, piece: &mut [T], a: &mut [A], b: &mut [B]| {
+                job(s, offset, piece, a, b);
+                finish(offset, piece, a, b);
             };
-            for_parity(data, aux, &grid.strip_bounds, 1, &last);
-            let row0 = grid.strip_bounds.get(1).map_or(0, |&b| b as usize);
-            finish(0, &mut data[..row0], &mut aux[..row0]);
+            for_parity(data, aux, aux2, bounds, 1, &last);
+            let row0 = bounds.get(1).map_or(0, |&b| b as usize);
+            finish(0, &mut data[..row0], &mut aux[..row0], &mut aux2[..row0]);
         }
     }
 }
@@ -444,8 +455,10 @@ fn run_split<T: Copy, U: Copy>(
 /// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
 ///
 /// The parallel mode goes on in the same pass with `LimitVelocity`, the swept box of
-/// `SolveCollision` (returned) and the position update of the particles not `near` a
-/// fixture; [`integrate_near`] moves the others after `SolveCollision`.
+/// `SolveCollision` (returned), the position update of the particles not `near` a fixture,
+/// and `SolveCollision` and the position update of the others (see `NearPass`; the few it
+/// defers are left to `collide_deferred`).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_damping(
     parts: &mut Particles,
     grid: &Grid,
@@ -453,7 +466,9 @@ pub(crate) fn solve_damping(
     bodies: &mut [FluidBody],
     k: &StepConsts,
     mode: SolverMode,
-    near: &[bool],
+    near: &NearFixtures,
+    fixtures: &[FluidFixture],
+    first_iteration: bool,
 ) -> Option<Aabb> {
     let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
@@ -494,14 +509,27 @@ pub(crate) fn solve_damping(
                 *va += f;
                 *vb -= f;
             };
-            // Then the swept box of `SolveCollision`, and the position update of every
-            // particle `SolveCollision` cannot touch (outside every fixture's search box).
+            // Then the swept box of `SolveCollision`, the position update of every particle
+            // `SolveCollision` cannot touch (outside every fixture's search box), and for the
+            // others `SolveCollision` itself, then their position update (see `NearPass`).
             let dt = k.dt;
             let swept = std::sync::Mutex::new((Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX)));
-            let finish = |first: usize, vs: &mut [Vec2], ps: &mut [Vec2]| {
+            let any_force = std::sync::atomic::AtomicBool::new(false);
+            let pass = NearPass {
+                flag: &near.flag,
+                windows: &near.windows,
+                fixtures,
+                bodies,
+                keys: &grid.keys,
+                first_iteration,
+                deferred: &near.deferred,
+            };
+            let finish = |first: usize, vs: &mut [Vec2], ps: &mut [Vec2], fs: &mut [Vec2]| {
                 let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX));
-                let near = &near[first..first + vs.len()];
-                for ((v, p), &near) in vs.iter_mut().zip(ps.iter_mut()).zip(near) {
+                let mut forced = false;
+                let flags = &pass.flag[first..first + vs.len()];
+                let each = vs.iter_mut().zip(ps.iter_mut()).zip(fs.iter_mut());
+                for (i, (((v, p), f), &near)) in each.zip(flags).enumerate() {
                     limit_one(v, cv2);
                     let p1 = *p;
                     let p2 = p1 + dt * *v;
@@ -509,14 +537,23 @@ pub(crate) fn solve_damping(
                     hi = hi.max(p1.max(p2));
                     if !near {
                         *p = p2;
+                    } else if let Some(any) = pass.collide(first + i, p1, v, f, k) {
+                        forced |= any;
+                        *p = p1 + dt * *v;
                     }
+                }
+                if forced {
+                    any_force.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
                 // min and max are exact, so the order the jobs arrive in does not matter.
                 let mut s = swept.lock().unwrap_or_else(|e| e.into_inner());
                 *s = (s.0.min(lo), s.1.max(hi));
             };
-            let (vel, pos) = (&mut parts.vel, &mut parts.pos);
-            contact_pass_then(grid, mode, vel, pos, true, damp, finish);
+            let (vel, pos, force) = (&mut parts.vel, &mut parts.pos, &mut parts.force);
+            contact_pass_then(grid, mode, vel, (pos, force), true, damp, finish);
+            if any_force.into_inner() {
+                parts.has_force = true;
+            }
             let (lo, hi) = swept.into_inner().unwrap_or_else(|e| e.into_inner());
             return Some(Aabb::new(lo, hi));
         }
@@ -541,14 +578,6 @@ pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: Solver
     }
     let cv2 = k.critical_velocity_sq;
     parts.vel.iter_mut().for_each(|v| limit_one(v, cv2));
-}
-
-/// The parallel mode's position update of the particles [`solve_damping`] left (`list`).
-pub(crate) fn integrate_near(parts: &mut Particles, k: &StepConsts, list: &[u32]) {
-    for &a in list {
-        let a = a as usize;
-        parts.pos[a] += k.dt * parts.vel[a];
-    }
 }
 
 /// Symplectic Euler position update.

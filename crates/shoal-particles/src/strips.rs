@@ -11,32 +11,34 @@
 pub(crate) const STREAMS: usize = 4;
 const SPAN: usize = 2 * STREAMS;
 
-/// Calls `f(s, first_slot, slots, aux_slots)` for `s = parity, parity + SPAN, ...`, where
-/// `slots` is the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])` and
-/// `aux_slots` the same slots of `aux` (as long as `data`); `f` handles strips
-/// `s, s + 2, ..., s + SPAN - 2`.
-pub(crate) fn for_parity<T, A, F>(
+/// Calls `f(s, first_slot, slots, aux_slots, aux2_slots)` for `s = parity, parity + SPAN, ...`,
+/// where `slots` is the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])`
+/// and `aux_slots`, `aux2_slots` the same slots of `aux` and `aux2` (as long as `data`); `f`
+/// handles strips `s, s + 2, ..., s + SPAN - 2`.
+pub(crate) fn for_parity<T, A, B, F>(
     data: &mut [T],
     aux: &mut [A],
+    aux2: &mut [B],
     bounds: &[u32],
     parity: usize,
     f: &F,
 ) where
     T: Send,
     A: Send,
-    F: Fn(usize, usize, &mut [T], &mut [A]) + Sync,
+    B: Send,
+    F: Fn(usize, usize, &mut [T], &mut [A], &mut [B]) + Sync,
 {
     let strips = bounds.len() - 1;
     if parity >= strips {
         return;
     }
     let jobs = (strips - parity).div_ceil(SPAN);
-    run(data, aux, 0, bounds, parity, (0, jobs), f);
+    run(data, (aux, aux2), 0, bounds, parity, (0, jobs), f);
 }
 
-fn run<T, A, F>(
+fn run<T, A, B, F>(
     data: &mut [T],
-    aux: &mut [A],
+    (aux, aux2): (&mut [A], &mut [B]),
     offset: usize,
     bounds: &[u32],
     parity: usize,
@@ -45,7 +47,8 @@ fn run<T, A, F>(
 ) where
     T: Send,
     A: Send,
-    F: Fn(usize, usize, &mut [T], &mut [A]) + Sync,
+    B: Send,
+    F: Fn(usize, usize, &mut [T], &mut [A], &mut [B]) + Sync,
 {
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
@@ -53,16 +56,23 @@ fn run<T, A, F>(
         let lo = bounds[s] as usize;
         let hi = bounds[(s + SPAN).min(strips)] as usize;
         let (lo, hi) = (lo - offset, hi - offset);
-        f(s, lo + offset, &mut data[lo..hi], &mut aux[lo..hi]);
+        f(
+            s,
+            lo + offset,
+            &mut data[lo..hi],
+            &mut aux[lo..hi],
+            &mut aux2[lo..hi],
+        );
         return;
     }
     let km = (k0 + k1) / 2;
     let cut = bounds[parity + SPAN * km] as usize;
     let (left, right) = data.split_at_mut(cut - offset);
     let (aleft, aright) = aux.split_at_mut(cut - offset);
+    let (bleft, bright) = aux2.split_at_mut(cut - offset);
     rayon::join(
-        || run(left, aleft, offset, bounds, parity, (k0, km), f),
-        || run(right, aright, cut, bounds, parity, (km, k1), f),
+        || run(left, (aleft, bleft), offset, bounds, parity, (k0, km), f),
+        || run(right, (aright, bright), cut, bounds, parity, (km, k1), f),
     );
 }
 
@@ -178,15 +188,18 @@ mod tests {
         let bounds = [0u32, 3, 5, 9, 10, 14, 15, 17, 18, 20, 22];
         let mut data = vec![0u8; 22];
         let mut aux = vec![0u16; 22];
+        let mut aux2 = vec![0u32; 22];
         let seen = Mutex::new(Vec::new());
         for parity in 0..2 {
             for_parity(
                 &mut data,
                 &mut aux,
+                &mut aux2,
                 &bounds,
                 parity,
-                &|s, lo, piece: &mut [u8], a: &mut [u16]| {
+                &|s, lo, piece: &mut [u8], a: &mut [u16], b: &mut [u32]| {
                     assert_eq!(a.len(), piece.len());
+                    assert_eq!(b.len(), piece.len());
                     seen.lock().unwrap().push((s, lo, piece.len()));
                 },
             );

@@ -3,7 +3,9 @@
 
 use crate::bodies::FluidBodies;
 use crate::config::{ParticleSystemDef, StepConsts};
-use crate::coupling::{solve_collision, update_body_contacts, BodyContact, NearFixtures};
+use crate::coupling::{
+    collide_deferred, solve_collision, update_body_contacts, BodyContact, NearFixtures,
+};
 use crate::error::{check_finite_vec, ParticleError};
 use crate::grid::{Contact, Grid};
 use crate::group::{GroupId, ParticleGroupDef};
@@ -426,7 +428,7 @@ impl ParticleSystem {
                 stages::solve_gravity(&mut self.parts, &k, mode);
             }
             let t_weight = clock.lap();
-            let (body_list, _) = bodies.parts_mut();
+            let (body_list, fixtures) = bodies.parts_mut();
             stages::solve_pressure(
                 &mut self.parts,
                 &self.grid,
@@ -436,6 +438,7 @@ impl ParticleSystem {
                 mode,
             );
             let t_pressure = clock.lap();
+            let first = iteration == 0;
             let swept = stages::solve_damping(
                 &mut self.parts,
                 &self.grid,
@@ -443,17 +446,20 @@ impl ParticleSystem {
                 body_list,
                 &k,
                 mode,
-                &self.near.flag,
+                &self.near,
+                fixtures,
+                first,
             );
             let t_damping = clock.lap();
-            stages::limit_velocity(&mut self.parts, &k, mode);
-            let first = iteration == 0;
-            solve_collision(&mut self.parts, &self.grid, bodies, &k, first, swept);
-            if parallel {
-                // The damping pass moved every particle but these.
-                stages::integrate_near(&mut self.parts, &k, &self.near.list);
+            if let Some(query) = swept {
+                // The damping pass moved every particle and ran `SolveCollision` on those
+                // near a fixture, but for a rare few that needed the swept box.
+                let keys = &self.grid.keys;
+                collide_deferred(&mut self.parts, keys, &self.near, bodies, &k, first, &query);
                 self.near.clear();
             } else {
+                stages::limit_velocity(&mut self.parts, &k, mode);
+                solve_collision(&mut self.parts, &self.grid, bodies, &k, first, None);
                 stages::integrate(&mut self.parts, &k, mode);
             }
             let t_collision = clock.lap();
