@@ -36,7 +36,9 @@ pub struct Contact {
 #[inline]
 fn row_field(y: f32) -> i64 {
     if y.abs() < 2047.0 {
-        (y + 2048.0) as i64 - 2048
+        // SAFETY: `y + 2048` lies in (1, 4095), so the cast is exact truncation (what `as`
+        // gives, without its saturation checks).
+        unsafe { (y + 2048.0).to_int_unchecked::<i64>() - 2048 }
     } else {
         y.floor() as i64
     }
@@ -47,7 +49,8 @@ fn row_field(y: f32) -> i64 {
 fn x_field(x: f32) -> i64 {
     let sx = X_SCALE * x;
     if sx.abs() < 524_000.0 {
-        (sx + 524_288.0) as i64 - 524_288
+        // SAFETY: `sx + 524288` lies in (288, 1048288): exact truncation, as in `row_field`.
+        unsafe { (sx + 524_288.0).to_int_unchecked::<i64>() - 524_288 }
     } else {
         sx.floor() as i64
     }
