@@ -86,6 +86,10 @@ pub(crate) struct Grid {
     /// Weight contributions into the first row of each parallel job (by slot; see
     /// `find_contacts_weighted`).
     pub(crate) weight_carry: Vec<f32>,
+    /// True when `order` already holds every slot's `(key, slot)` for the current
+    /// positions, sorted within the ranges the parallel damping pass finishes (the first row,
+    /// then `strips::SPAN` rows from each odd strip of `strip_bounds`).
+    pub(crate) order_ready: bool,
 }
 
 impl Grid {
@@ -104,9 +108,24 @@ impl Grid {
         parallel: bool,
         liquidfun_ties: bool,
     ) {
+        let ready = std::mem::take(&mut self.order_ready);
+        let any_zombie = zombie.iter().any(|&z| z);
+        if ready && !any_zombie && !liquidfun_ties && self.order.len() == pos.len() {
+            // Keys computed and sorted by ranges in the last damping pass: only pairs out of
+            // place across range boundaries are left to move.
+            let runs = self
+                .strip_bounds
+                .iter()
+                .skip(1)
+                .step_by(crate::strips::SPAN);
+            if !join_sorted_runs(&mut self.order, runs) {
+                self.order.par_sort_unstable();
+            }
+            return;
+        }
         self.order.clear();
         let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
-        if zombie.iter().any(|&z| z) {
+        if any_zombie {
             self.order
                 .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
         } else if parallel && !liquidfun_ties {
@@ -277,11 +296,23 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
 /// as one of its pairs is already in place (the prefix before it is sorted, so the rest of the
 /// piece is too). Gives up like [`nearly_sorted_insertion`].
 fn join_sorted_chunks(v: &mut [(u64, u32)], chunk: usize) -> bool {
+    join_sorted_runs(v, (chunk..v.len()).step_by(chunk).map(|b| b as u32))
+}
+
+/// [`join_sorted_chunks`] for sorted pieces ending at `boundaries` (ascending; the last
+/// piece ends at `v.len()`).
+fn join_sorted_runs<B: std::borrow::Borrow<u32>>(
+    v: &mut [(u64, u32)],
+    boundaries: impl Iterator<Item = B>,
+) -> bool {
     let mut budget = 4 * v.len() + 64;
-    let mut sorted_to = chunk.min(v.len());
-    let mut boundary = chunk;
-    while boundary < v.len() {
-        let mut i = sorted_to.max(boundary);
+    let mut sorted_to = 0;
+    for boundary in boundaries {
+        let boundary = *boundary.borrow() as usize;
+        if boundary >= v.len() {
+            break;
+        }
+        let mut i = sorted_to.max(boundary).max(1);
         while i < v.len() && v[i - 1] > v[i] {
             let x = v[i];
             let mut j = i;
@@ -298,7 +329,6 @@ fn join_sorted_chunks(v: &mut [(u64, u32)], chunk: usize) -> bool {
             i += 1;
         }
         sorted_to = i;
-        boundary += chunk;
     }
     true
 }
@@ -326,7 +356,7 @@ fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) ->
 /// Insertion sort for input that is already almost in order (the previous step's order, with
 /// particles that crossed a 1/256 d boundary out of place): O(N + moves). Gives up, leaving a
 /// permutation of the input, once the moves exceed a few per element.
-fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
+pub(crate) fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
     let mut budget = 4 * v.len() + 64;
     for i in 1..v.len() {
         let x = v[i];

@@ -4,10 +4,10 @@
 use crate::bodies::{FluidBody, FluidFixture};
 use crate::config::{SolverMode, StepConsts, MIN_PARTICLE_WEIGHT};
 use crate::coupling::{BodyContact, NearFixtures, NearPass};
-use crate::grid::{Contact, Grid};
+use crate::grid::{key_of_scaled, nearly_sorted_insertion, Contact, Grid};
 use crate::math::{b2_max, b2_min};
 use crate::storage::Particles;
-use crate::strips::for_parity;
+use crate::strips::{for_parity, Aux};
 use glam::Vec2;
 use rayon::prelude::*;
 use shoal_rigid::Aabb;
@@ -21,30 +21,27 @@ where
     T: Send + Copy,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
 {
-    // Unit entries: no second array (a `Vec<()>` never allocates).
-    let mut units = vec![(); data.len()];
-    let mut units2 = vec![(); data.len()];
-    let none = |_: usize, _: &mut [T], _: &mut [()], _: &mut [()]| {};
-    contact_pass_then(
-        grid,
-        mode,
-        data,
-        (&mut units, &mut units2),
-        interleave,
-        f,
-        none,
-    );
+    // Unit entries: no other array (a `Vec<()>` never allocates).
+    let mut units = [
+        vec![(); data.len()],
+        vec![(); data.len()],
+        vec![(); data.len()],
+    ];
+    let [u0, u1, u2] = &mut units;
+    let none = |_: usize, _: &mut [T], _: Aux<'_, (), (), ()>| {};
+    contact_pass_then(grid, mode, data, (u0, u1, u2), interleave, f, none);
 }
 
-/// [`contact_pass`], then `finish(first_slot, data, aux, aux2)` on every particle once no
-/// contact touches it any more (in the parallel mode while its rows are still in cache, in the
-/// same parallel pass; `aux` and `aux2` are more per-particle arrays as long as `data`).
-/// `finish` must treat particles independently.
-fn contact_pass_then<T, A, B, F, G>(
+/// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
+/// touches it any more (in the parallel mode while its rows are still in cache, in the same
+/// parallel pass; `aux` holds more per-particle arrays as long as `data`, cut like it).
+/// `finish` must treat particles independently, and is called on contiguous slot ranges: the
+/// first row, then (in the parallel mode) the rows of each odd-strip job.
+fn contact_pass_then<T, A, B, C, F, G>(
     grid: &Grid,
     mode: SolverMode,
     data: &mut [T],
-    (aux, aux2): (&mut [A], &mut [B]),
+    (a, b, c): Aux<'_, A, B, C>,
     interleave: bool,
     f: F,
     finish: G,
@@ -52,8 +49,9 @@ fn contact_pass_then<T, A, B, F, G>(
     T: Send + Copy,
     A: Send,
     B: Send,
+    C: Send,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
-    G: Fn(usize, &mut [T], &mut [A], &mut [B]) + Sync,
+    G: Fn(usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
     let strips = grid.strip_count();
     match mode {
@@ -61,11 +59,11 @@ fn contact_pass_then<T, A, B, F, G>(
             for list in &grid.strip_contacts[..strips] {
                 run_list(list, 0, data, &f);
             }
-            finish(0, data, aux, aux2);
+            finish(0, data, (a, b, c));
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
-            let job = |s: usize, offset: usize, piece: &mut [T], _: &mut [A], _: &mut [B]| {
+            let job = |s: usize, offset: usize, piece: &mut [T]| {
                 let list = |j: usize| {
                     let t = s + 2 * j;
                     if t < strips {
@@ -86,17 +84,20 @@ fn contact_pass_then<T, A, B, F, G>(
                 }
             };
             let bounds = &grid.strip_bounds;
-            for_parity(data, aux, aux2, bounds, 0, &job);
+            let even = |s: usize, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| {
+                job(s, offset, piece)
+            };
+            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, 0, &even);
             // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
             // done in the first phase and their last contacts (from the row below) are in
             // this job, so all of them are final when it ends. Only row 0 is in no such job.
-            let last = |s: usize, offset: usize, piece: &mut [T], a: &mut [A], b: &mut [B]| {
-                job(s, offset, piece, a, b);
-                finish(offset, piece, a, b);
+            let odd = |s: usize, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
+                job(s, offset, piece);
+                finish(offset, piece, aux);
             };
-            for_parity(data, aux, aux2, bounds, 1, &last);
-            let row0 = bounds.get(1).map_or(0, |&b| b as usize);
-            finish(0, &mut data[..row0], &mut aux[..row0], &mut aux2[..row0]);
+            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, 1, &odd);
+            let r = ..bounds.get(1).map_or(0, |&b| b as usize);
+            finish(0, &mut data[r], (&mut a[r], &mut b[r], &mut c[r]));
         }
     }
 }
@@ -451,6 +452,17 @@ fn run_split<T: Copy, U: Copy>(
     }
 }
 
+/// What the parallel mode's damping pass needs to end the sub-step (see [`solve_damping`]).
+pub(crate) struct EndOfStep<'a> {
+    pub near: &'a NearFixtures,
+    pub fixtures: &'a [FluidFixture],
+    pub first_iteration: bool,
+    /// Receives `(key, slot)` of every particle at its new position, sorted within each
+    /// range `finish` handles; `order_ready` is left true if all of them are.
+    pub order: &'a mut [(u64, u32)],
+    pub order_ready: &'a mut bool,
+}
+
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
 /// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
 ///
@@ -466,9 +478,7 @@ pub(crate) fn solve_damping(
     bodies: &mut [FluidBody],
     k: &StepConsts,
     mode: SolverMode,
-    near: &NearFixtures,
-    fixtures: &[FluidFixture],
-    first_iteration: bool,
+    end: EndOfStep<'_>,
 ) -> Option<Aabb> {
     let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
@@ -515,21 +525,27 @@ pub(crate) fn solve_damping(
             let dt = k.dt;
             let swept = std::sync::Mutex::new((Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX)));
             let any_force = std::sync::atomic::AtomicBool::new(false);
+            let near = end.near;
             let pass = NearPass {
                 flag: &near.flag,
                 windows: &near.windows,
-                fixtures,
+                fixtures: end.fixtures,
                 bodies,
                 keys: &grid.keys,
-                first_iteration,
+                first_iteration: end.first_iteration,
                 deferred: &near.deferred,
             };
-            let finish = |first: usize, vs: &mut [Vec2], ps: &mut [Vec2], fs: &mut [Vec2]| {
+            // The next sort's keys, computed here while the new positions are at hand.
+            let (inv_d, unsorted) = (k.inv_diameter, std::sync::atomic::AtomicBool::new(false));
+            let finish = |first: usize, vs: &mut [Vec2], aux: Aux<'_, Vec2, Vec2, (u64, u32)>| {
+                let (ps, fs, order) = aux;
                 let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX));
-                let mut forced = false;
+                let (mut forced, mut deferred) = (false, false);
                 let flags = &pass.flag[first..first + vs.len()];
                 let each = vs.iter_mut().zip(ps.iter_mut()).zip(fs.iter_mut());
-                for (i, (((v, p), f), &near)) in each.zip(flags).enumerate() {
+                for (i, ((((v, p), f), &near), o)) in
+                    each.zip(flags).zip(order.iter_mut()).enumerate()
+                {
                     limit_one(v, cv2);
                     let p1 = *p;
                     let p2 = p1 + dt * *v;
@@ -540,7 +556,13 @@ pub(crate) fn solve_damping(
                     } else if let Some(any) = pass.collide(first + i, p1, v, f, k) {
                         forced |= any;
                         *p = p1 + dt * *v;
+                    } else {
+                        deferred = true;
                     }
+                    *o = (key_of_scaled(inv_d * p.x, inv_d * p.y), (first + i) as u32);
+                }
+                if deferred || !nearly_sorted_insertion(order) {
+                    unsorted.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
                 if forced {
                     any_force.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -550,10 +572,11 @@ pub(crate) fn solve_damping(
                 *s = (s.0.min(lo), s.1.max(hi));
             };
             let (vel, pos, force) = (&mut parts.vel, &mut parts.pos, &mut parts.force);
-            contact_pass_then(grid, mode, vel, (pos, force), true, damp, finish);
+            contact_pass_then(grid, mode, vel, (pos, force, end.order), true, damp, finish);
             if any_force.into_inner() {
                 parts.has_force = true;
             }
+            *end.order_ready = !unsorted.into_inner();
             let (lo, hi) = swept.into_inner().unwrap_or_else(|e| e.into_inner());
             return Some(Aabb::new(lo, hi));
         }

@@ -9,16 +9,18 @@
 
 /// Strips of one parity handled by one job.
 pub(crate) const STREAMS: usize = 4;
-const SPAN: usize = 2 * STREAMS;
+/// Strips spanned by one job of [`for_parity`].
+pub(crate) const SPAN: usize = 2 * STREAMS;
 
-/// Calls `f(s, first_slot, slots, aux_slots, aux2_slots)` for `s = parity, parity + SPAN, ...`,
-/// where `slots` is the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])`
-/// and `aux_slots`, `aux2_slots` the same slots of `aux` and `aux2` (as long as `data`); `f`
-/// handles strips `s, s + 2, ..., s + SPAN - 2`.
-pub(crate) fn for_parity<T, A, B, F>(
+/// More per-particle arrays cut like the main one by [`for_parity`] (each as long as it).
+pub(crate) type Aux<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
+
+/// Calls `f(s, first_slot, slots, aux)` for `s = parity, parity + SPAN, ...`, where `slots` is
+/// the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])` and `aux` the same
+/// slots of each array of `aux`; `f` handles strips `s, s + 2, ..., s + SPAN - 2`.
+pub(crate) fn for_parity<T, A, B, C, F>(
     data: &mut [T],
-    aux: &mut [A],
-    aux2: &mut [B],
+    aux: Aux<'_, A, B, C>,
     bounds: &[u32],
     parity: usize,
     f: &F,
@@ -26,19 +28,20 @@ pub(crate) fn for_parity<T, A, B, F>(
     T: Send,
     A: Send,
     B: Send,
-    F: Fn(usize, usize, &mut [T], &mut [A], &mut [B]) + Sync,
+    C: Send,
+    F: Fn(usize, usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
     let strips = bounds.len() - 1;
     if parity >= strips {
         return;
     }
     let jobs = (strips - parity).div_ceil(SPAN);
-    run(data, (aux, aux2), 0, bounds, parity, (0, jobs), f);
+    run(data, aux, 0, bounds, parity, (0, jobs), f);
 }
 
-fn run<T, A, B, F>(
+fn run<T, A, B, C, F>(
     data: &mut [T],
-    (aux, aux2): (&mut [A], &mut [B]),
+    (a, b, c): Aux<'_, A, B, C>,
     offset: usize,
     bounds: &[u32],
     parity: usize,
@@ -48,31 +51,27 @@ fn run<T, A, B, F>(
     T: Send,
     A: Send,
     B: Send,
-    F: Fn(usize, usize, &mut [T], &mut [A], &mut [B]) + Sync,
+    C: Send,
+    F: Fn(usize, usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
         let s = parity + SPAN * k0;
-        let lo = bounds[s] as usize;
-        let hi = bounds[(s + SPAN).min(strips)] as usize;
-        let (lo, hi) = (lo - offset, hi - offset);
-        f(
-            s,
-            lo + offset,
-            &mut data[lo..hi],
-            &mut aux[lo..hi],
-            &mut aux2[lo..hi],
-        );
+        let lo = bounds[s] as usize - offset;
+        let hi = bounds[(s + SPAN).min(strips)] as usize - offset;
+        let aux = (&mut a[lo..hi], &mut b[lo..hi], &mut c[lo..hi]);
+        f(s, lo + offset, &mut data[lo..hi], aux);
         return;
     }
     let km = (k0 + k1) / 2;
     let cut = bounds[parity + SPAN * km] as usize;
     let (left, right) = data.split_at_mut(cut - offset);
-    let (aleft, aright) = aux.split_at_mut(cut - offset);
-    let (bleft, bright) = aux2.split_at_mut(cut - offset);
+    let (a0, a1) = a.split_at_mut(cut - offset);
+    let (b0, b1) = b.split_at_mut(cut - offset);
+    let (c0, c1) = c.split_at_mut(cut - offset);
     rayon::join(
-        || run(left, (aleft, bleft), offset, bounds, parity, (k0, km), f),
-        || run(right, (aright, bright), cut, bounds, parity, (km, k1), f),
+        || run(left, (a0, b0, c0), offset, bounds, parity, (k0, km), f),
+        || run(right, (a1, b1, c1), cut, bounds, parity, (km, k1), f),
     );
 }
 
@@ -189,17 +188,18 @@ mod tests {
         let mut data = vec![0u8; 22];
         let mut aux = vec![0u16; 22];
         let mut aux2 = vec![0u32; 22];
+        let mut aux3 = vec![0u64; 22];
         let seen = Mutex::new(Vec::new());
         for parity in 0..2 {
             for_parity(
                 &mut data,
-                &mut aux,
-                &mut aux2,
+                (&mut aux, &mut aux2, &mut aux3),
                 &bounds,
                 parity,
-                &|s, lo, piece: &mut [u8], a: &mut [u16], b: &mut [u32]| {
+                &|s, lo, piece: &mut [u8], (a, b, c): Aux<'_, u16, u32, u64>| {
                     assert_eq!(a.len(), piece.len());
                     assert_eq!(b.len(), piece.len());
+                    assert_eq!(c.len(), piece.len());
                     seen.lock().unwrap().push((s, lo, piece.len()));
                 },
             );

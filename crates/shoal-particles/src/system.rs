@@ -439,6 +439,15 @@ impl ParticleSystem {
             );
             let t_pressure = clock.lap();
             let first = iteration == 0;
+            let mut order = std::mem::take(&mut self.grid.order);
+            let mut order_ready = false;
+            let end = stages::EndOfStep {
+                near: &self.near,
+                fixtures,
+                first_iteration: first,
+                order: &mut order,
+                order_ready: &mut order_ready,
+            };
             let swept = stages::solve_damping(
                 &mut self.parts,
                 &self.grid,
@@ -446,10 +455,10 @@ impl ParticleSystem {
                 body_list,
                 &k,
                 mode,
-                &self.near,
-                fixtures,
-                first,
+                end,
             );
+            self.grid.order = order;
+            self.grid.order_ready = order_ready;
             let t_damping = clock.lap();
             if let Some(query) = swept {
                 // The damping pass moved every particle and ran `SolveCollision` on those
@@ -523,6 +532,26 @@ mod tests {
         );
         s.destroy_particle(a).unwrap();
         assert!(s.create_particle(Vec2::Y, Vec2::ZERO, 0).is_ok());
+    }
+
+    #[test]
+    fn keys_left_by_the_damping_pass_sort_like_fresh_ones() {
+        // Exact: the same pairs, and (key, slot) pairs are unique, so one sorted order.
+        let (mut s, mut bodies) = crate::scenes::tank(5.0, 2, SolverMode::Parallel).unwrap();
+        for _ in 0..20 {
+            s.step(0.001, &mut bodies).unwrap();
+        }
+        assert!(s.grid.order_ready, "the damping pass left the next keys");
+        let inv_d = 1.0 / s.def.diameter();
+        let key = |(i, p): (usize, &Vec2)| {
+            let k = crate::grid::key_of_scaled(inv_d * p.x, inv_d * p.y);
+            (k, i as u32)
+        };
+        let mut fresh: Vec<_> = s.parts.pos.iter().enumerate().map(key).collect();
+        fresh.sort_unstable();
+        s.grid
+            .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
+        assert_eq!(s.grid.order, fresh);
     }
 
     #[test]
