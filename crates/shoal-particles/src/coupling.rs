@@ -264,6 +264,12 @@ fn ray_step(
         p2: ap + k.dt * av,
         max_fraction: 1.0,
     };
+    // A ray outside the fat box stays `b2_aabbExtension` (0.1 m) clear of the shape, far beyond
+    // any rounding of the cast: it misses, so skip the cast.
+    let reach = Aabb::new(input.p1.min(input.p2), input.p1.max(input.p2));
+    if !fixture.fat_aabb().overlaps(&reach) {
+        return None;
+    }
     let hit = fixture.shape.ray_cast(&input, &body.transform)?;
     let n = hit.normal;
     let t = hit.fraction;
