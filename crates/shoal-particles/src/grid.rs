@@ -90,6 +90,11 @@ pub(crate) struct Grid {
     /// positions, sorted within the ranges the parallel damping pass finishes (the first row,
     /// then `strips::SPAN` rows from each odd strip of `strip_bounds`).
     pub(crate) order_ready: bool,
+    /// Scratch of [`Grid::sort_ready`]: range starts after dropping destroyed particles, new
+    /// particles' pairs, and the merge output.
+    run_bounds: Vec<u32>,
+    fresh: Vec<(u64, u32)>,
+    merged: Vec<(u64, u32)>,
 }
 
 impl Grid {
@@ -110,17 +115,8 @@ impl Grid {
     ) {
         let ready = std::mem::take(&mut self.order_ready);
         let any_zombie = zombie.iter().any(|&z| z);
-        if ready && !any_zombie && !liquidfun_ties && self.order.len() == pos.len() {
-            // Keys computed and sorted by ranges in the last damping pass: only pairs out of
-            // place across range boundaries are left to move.
-            let runs = self
-                .strip_bounds
-                .iter()
-                .skip(1)
-                .step_by(crate::strips::SPAN);
-            if !join_sorted_runs(&mut self.order, runs) {
-                self.order.par_sort_unstable();
-            }
+        if ready && !liquidfun_ties && self.order.len() <= pos.len() {
+            self.sort_ready(pos, zombie, inv_d, any_zombie);
             return;
         }
         self.order.clear();
@@ -155,6 +151,52 @@ impl Grid {
             } else {
                 self.order.sort_unstable();
             }
+        }
+    }
+
+    /// [`Grid::sort`] when the last damping pass left `order` sorted by ranges: drops the
+    /// destroyed particles (the ranges stay sorted), joins the ranges at their boundaries (only
+    /// pairs out of place across them move), and merges in the particles created since, sorted.
+    fn sort_ready(&mut self, pos: &[Vec2], zombie: &[bool], inv_d: f32, any_zombie: bool) {
+        let old_len = self.order.len();
+        let bounds = &mut self.run_bounds;
+        bounds.clear();
+        let mut starts = self
+            .strip_bounds
+            .iter()
+            .skip(1)
+            .step_by(crate::strips::SPAN);
+        if any_zombie {
+            let mut next = starts.next().map_or(usize::MAX, |&b| b as usize);
+            let mut kept = 0;
+            for i in 0..old_len {
+                while next == i {
+                    bounds.push(kept as u32);
+                    next = starts.next().map_or(usize::MAX, |&b| b as usize);
+                }
+                let entry = self.order[i];
+                if !zombie[entry.1 as usize] {
+                    self.order[kept] = entry;
+                    kept += 1;
+                }
+            }
+            self.order.truncate(kept);
+        } else {
+            bounds.extend(starts.map(|&b| b.min(old_len as u32)));
+        }
+        if !join_sorted_runs(&mut self.order, bounds.iter()) {
+            self.order.par_sort_unstable();
+        }
+        if pos.len() > old_len {
+            let fresh = &mut self.fresh;
+            fresh.clear();
+            for (i, p) in pos.iter().enumerate().skip(old_len) {
+                if !zombie[i] {
+                    fresh.push((key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32));
+                }
+            }
+            fresh.sort_unstable();
+            merge_into(&mut self.order, fresh, &mut self.merged);
         }
     }
 
@@ -331,6 +373,26 @@ fn join_sorted_runs<B: std::borrow::Borrow<u32>>(
         sorted_to = i;
     }
     true
+}
+
+/// Merges the sorted `extra` into the sorted `v` (through `scratch`, which takes `v`'s old
+/// buffer).
+fn merge_into(v: &mut Vec<(u64, u32)>, extra: &[(u64, u32)], scratch: &mut Vec<(u64, u32)>) {
+    scratch.clear();
+    scratch.reserve(v.len() + extra.len());
+    let (mut i, mut j) = (0, 0);
+    while i < v.len() && j < extra.len() {
+        if v[i] <= extra[j] {
+            scratch.push(v[i]);
+            i += 1;
+        } else {
+            scratch.push(extra[j]);
+            j += 1;
+        }
+    }
+    scratch.extend_from_slice(&v[i..]);
+    scratch.extend_from_slice(&extra[j..]);
+    std::mem::swap(v, scratch);
 }
 
 /// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed

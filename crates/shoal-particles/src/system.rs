@@ -552,6 +552,31 @@ mod tests {
         s.grid
             .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
         assert_eq!(s.grid.order, fresh);
+        // Again after destroying some particles and creating others (one of them destroyed
+        // too): the left keys lose the destroyed ones and take the new ones in.
+        s.step(0.001, &mut bodies).unwrap();
+        assert!(s.grid.order_ready);
+        for slot in (0..s.len()).step_by(97) {
+            s.parts.destroy(slot);
+        }
+        for i in 0..5 {
+            let p = Vec2::new(-2.0 + 0.9 * i as f32, 1.3 - 0.4 * i as f32);
+            s.create_particle(p, Vec2::ZERO, 0).unwrap();
+        }
+        s.parts.destroy(s.len() - 2);
+        let live = |(i, _): &(usize, &Vec2)| !s.parts.zombie[*i];
+        let mut fresh: Vec<_> = s
+            .parts
+            .pos
+            .iter()
+            .enumerate()
+            .filter(live)
+            .map(key)
+            .collect();
+        fresh.sort_unstable();
+        s.grid
+            .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
+        assert_eq!(s.grid.order, fresh);
     }
 
     #[test]
