@@ -184,9 +184,7 @@ impl Grid {
         } else {
             bounds.extend(starts.map(|&b| b.min(old_len as u32)));
         }
-        if !join_sorted_runs(&mut self.order, bounds.iter()) {
-            self.order.par_sort_unstable();
-        }
+        merge_sorted_runs(&mut self.order, bounds, &mut self.fresh);
         if pos.len() > old_len {
             let fresh = &mut self.fresh;
             fresh.clear();
@@ -375,6 +373,38 @@ fn join_sorted_runs<B: std::borrow::Borrow<u32>>(
     true
 }
 
+/// Sorts `v`, sorted between consecutive `starts` (ascending; pieces end at the next start
+/// or at `v.len()`), by merging at each start only the out-of-place zone: the end of the sorted
+/// prefix above the piece's first pair, and the start of the piece below the prefix's last pair
+/// (found by binary search; the first moves through `scratch`). O(zone) per start, where
+/// insertion would be O(zone²) (a particle that changed rows at a piece boundary is passed by
+/// the whole start of the next row).
+fn merge_sorted_runs(v: &mut [(u64, u32)], starts: &[u32], scratch: &mut Vec<(u64, u32)>) {
+    for (k, &b) in starts.iter().enumerate() {
+        let b = b as usize;
+        if b == 0 || b >= v.len() || v[b - 1] <= v[b] {
+            continue;
+        }
+        let e = starts
+            .get(k + 1)
+            .map_or(v.len(), |&e| (e as usize).min(v.len()));
+        let i0 = v[..b].partition_point(|x| *x <= v[b]);
+        let j1 = b + v[b..e].partition_point(|x| *x < v[b - 1]);
+        scratch.clear();
+        scratch.extend_from_slice(&v[i0..b]);
+        let (mut out, mut r) = (i0, b);
+        for &t in scratch.iter() {
+            while r < j1 && v[r] < t {
+                v[out] = v[r];
+                out += 1;
+                r += 1;
+            }
+            v[out] = t;
+            out += 1;
+        }
+    }
+}
+
 /// Merges the sorted `extra` into the sorted `v` (through `scratch`, which takes `v`'s old
 /// buffer).
 fn merge_into(v: &mut Vec<(u64, u32)>, extra: &[(u64, u32)], scratch: &mut Vec<(u64, u32)>) {
@@ -504,8 +534,12 @@ mod tests {
             }
             let mut expected = v.clone();
             expected.sort_unstable();
+            let mut merged = v.clone();
             assert!(join_sorted_chunks(&mut v, 8));
             assert_eq!(v, expected, "len {len}");
+            let starts: Vec<u32> = (8..len as u32).step_by(8).collect();
+            merge_sorted_runs(&mut merged, &starts, &mut Vec::new());
+            assert_eq!(merged, expected, "merged, len {len}");
         }
     }
 
