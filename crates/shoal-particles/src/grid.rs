@@ -36,7 +36,9 @@ pub struct Contact {
 #[inline]
 fn row_field(y: f32) -> i64 {
     if y.abs() < 2047.0 {
-        (y + 2048.0) as i64 - 2048
+        // SAFETY: `y + 2048` lies in (1, 4095), so the cast is exact truncation (what `as`
+        // gives, without its saturation checks).
+        unsafe { (y + 2048.0).to_int_unchecked::<i64>() - 2048 }
     } else {
         y.floor() as i64
     }
@@ -47,7 +49,8 @@ fn row_field(y: f32) -> i64 {
 fn x_field(x: f32) -> i64 {
     let sx = X_SCALE * x;
     if sx.abs() < 524_000.0 {
-        (sx + 524_288.0) as i64 - 524_288
+        // SAFETY: `sx + 524288` lies in (288, 1048288): exact truncation, as in `row_field`.
+        unsafe { (sx + 524_288.0).to_int_unchecked::<i64>() - 524_288 }
     } else {
         sx.floor() as i64
     }
@@ -83,6 +86,15 @@ pub(crate) struct Grid {
     /// Weight contributions into the first row of each parallel job (by slot; see
     /// `find_contacts_weighted`).
     pub(crate) weight_carry: Vec<f32>,
+    /// True when `order` already holds every slot's `(key, slot)` for the current
+    /// positions, sorted within the ranges the parallel damping pass finishes (the first row,
+    /// then `strips::SPAN` rows from each odd strip of `strip_bounds`).
+    pub(crate) order_ready: bool,
+    /// Scratch of [`Grid::sort_ready`]: range starts after dropping destroyed particles, new
+    /// particles' pairs, and the merge output.
+    run_bounds: Vec<u32>,
+    fresh: Vec<(u64, u32)>,
+    merged: Vec<(u64, u32)>,
 }
 
 impl Grid {
@@ -101,16 +113,22 @@ impl Grid {
         parallel: bool,
         liquidfun_ties: bool,
     ) {
+        let ready = std::mem::take(&mut self.order_ready);
+        let any_zombie = zombie.iter().any(|&z| z);
+        if ready && !liquidfun_ties && self.order.len() <= pos.len() {
+            self.sort_ready(pos, zombie, inv_d, any_zombie);
+            return;
+        }
         self.order.clear();
         let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
-        if zombie.iter().any(|&z| z) {
+        if any_zombie {
             self.order
                 .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
         } else if parallel && !liquidfun_ties {
             // Keys and the chunk sorts in one parallel pass (one worker wake-up).
             self.order.resize(pos.len(), (0, 0));
             let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
-            if !(chunks_ok && nearly_sorted_insertion(&mut self.order)) {
+            if !(chunks_ok && join_sorted_chunks(&mut self.order, SORT_CHUNK)) {
                 // (key, old slot) pairs are unique, so every sort gives the same order.
                 self.order.par_sort_unstable();
             }
@@ -136,6 +154,50 @@ impl Grid {
         }
     }
 
+    /// [`Grid::sort`] when the last damping pass left `order` sorted by ranges: drops the
+    /// destroyed particles (the ranges stay sorted), joins the ranges at their boundaries (only
+    /// pairs out of place across them move), and merges in the particles created since, sorted.
+    fn sort_ready(&mut self, pos: &[Vec2], zombie: &[bool], inv_d: f32, any_zombie: bool) {
+        let old_len = self.order.len();
+        let bounds = &mut self.run_bounds;
+        bounds.clear();
+        let mut starts = self
+            .strip_bounds
+            .iter()
+            .skip(1)
+            .step_by(crate::strips::SPAN);
+        if any_zombie {
+            let mut next = starts.next().map_or(usize::MAX, |&b| b as usize);
+            let mut kept = 0;
+            for i in 0..old_len {
+                while next == i {
+                    bounds.push(kept as u32);
+                    next = starts.next().map_or(usize::MAX, |&b| b as usize);
+                }
+                let entry = self.order[i];
+                if !zombie[entry.1 as usize] {
+                    self.order[kept] = entry;
+                    kept += 1;
+                }
+            }
+            self.order.truncate(kept);
+        } else {
+            bounds.extend(starts.map(|&b| b.min(old_len as u32)));
+        }
+        merge_sorted_runs(&mut self.order, bounds, &mut self.fresh);
+        if pos.len() > old_len {
+            let fresh = &mut self.fresh;
+            fresh.clear();
+            for (i, p) in pos.iter().enumerate().skip(old_len) {
+                if !zombie[i] {
+                    fresh.push((key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32));
+                }
+            }
+            fresh.sort_unstable();
+            merge_into(&mut self.order, fresh, &mut self.merged);
+        }
+    }
+
     /// The sorted keys out of `order` into `keys`.
     pub fn extract_keys(order: &[(u64, u32)], keys: &mut Vec<u64>) {
         keys.clear();
@@ -144,20 +206,7 @@ impl Grid {
 
     /// Cuts the sorted slots into strips, one per non-empty row.
     pub fn build_strips(&mut self) {
-        self.strip_bounds.clear();
-        let n = self.keys.len();
-        let mut start = 0usize;
-        while start < n {
-            self.strip_bounds.push(start as u32);
-            let next_row = key_row(self.keys[start]) + 1;
-            let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
-            start += self.keys[start..].partition_point(|&k| k < next_key);
-        }
-        self.strip_bounds.push(n as u32);
-        let strips = self.strip_bounds.len() - 1;
-        if self.strip_contacts.len() < strips {
-            self.strip_contacts.resize_with(strips, Vec::new);
-        }
+        build_strips(&self.keys, &mut self.strip_bounds, &mut self.strip_contacts);
     }
 
     pub fn strip_count(&self) -> usize {
@@ -181,6 +230,55 @@ impl Grid {
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
     pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, f: impl FnMut(usize)) {
         keys_in_box(&self.keys, lower, upper, inv_d, f);
+    }
+}
+
+/// [`Grid::build_strips`] on the grid's fields (so it can run beside other work).
+pub(crate) fn build_strips(keys: &[u64], bounds: &mut Vec<u32>, lists: &mut Vec<Vec<Contact>>) {
+    bounds.clear();
+    let n = keys.len();
+    let mut start = 0usize;
+    while start < n {
+        bounds.push(start as u32);
+        let next_row = key_row(keys[start]) + 1;
+        let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
+        start += keys[start..].partition_point(|&k| k < next_key);
+    }
+    bounds.push(n as u32);
+    let strips = bounds.len() - 1;
+    if lists.len() < strips {
+        lists.resize_with(strips, Vec::new);
+    }
+}
+
+/// The keys [`keys_in_box`] visits for one box, as a membership test.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct KeyWindow {
+    row_lo: i64,
+    row_hi: i64,
+    x_lo: u64,
+    x_hi: u64,
+}
+
+impl KeyWindow {
+    /// The window of the box `[lower, upper]` grown by one diameter (as in `keys_in_box`).
+    pub fn of_box(lower: Vec2, upper: Vec2, inv_d: f32) -> KeyWindow {
+        let (lx, ly) = (inv_d * lower.x - 1.0, inv_d * lower.y - 1.0);
+        let (ux, uy) = (inv_d * upper.x + 1.0, inv_d * upper.y + 1.0);
+        KeyWindow {
+            row_lo: row_field(ly),
+            row_hi: row_field(uy),
+            x_lo: (x_field(lx) + FIELD_BIAS) as u64 & 0xffff_ffff,
+            x_hi: (x_field(ux) + FIELD_BIAS) as u64 & 0xffff_ffff,
+        }
+    }
+
+    /// True when `keys_in_box` visits `key`.
+    #[inline]
+    pub fn contains(&self, key: u64) -> bool {
+        let row = key_row(key);
+        let x = key & 0xffff_ffff;
+        row >= self.row_lo && row <= self.row_hi && x >= self.x_lo && x <= self.x_hi
     }
 }
 
@@ -216,10 +314,13 @@ pub(crate) fn keys_in_box(
     }
 }
 
-/// [`nearly_sorted_insertion`] on fixed-size chunks in parallel, then once over the whole
-/// (which only has to move the few pairs that straddle chunk boundaries).
+/// Slots per chunk of the parallel nearly-sorted sorts.
+const SORT_CHUNK: usize = 4096;
+
+/// [`nearly_sorted_insertion`] on fixed-size chunks in parallel, then
+/// [`join_sorted_chunks`].
 fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
-    const CHUNK: usize = 4096;
+    const CHUNK: usize = SORT_CHUNK;
     if v.len() <= 2 * CHUNK {
         return nearly_sorted_insertion(v);
     }
@@ -227,13 +328,107 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
         .par_chunks_mut(CHUNK)
         .map(nearly_sorted_insertion)
         .reduce(|| true, |a, b| a && b);
-    chunks_ok && nearly_sorted_insertion(v)
+    chunks_ok && join_sorted_chunks(v, CHUNK)
+}
+
+/// Sorts `v`, whose consecutive `chunk`-long pieces are each sorted, by insertion from each
+/// piece boundary: only pairs out of place across a boundary move, and a piece is left as soon
+/// as one of its pairs is already in place (the prefix before it is sorted, so the rest of the
+/// piece is too). Gives up like [`nearly_sorted_insertion`].
+fn join_sorted_chunks(v: &mut [(u64, u32)], chunk: usize) -> bool {
+    join_sorted_runs(v, (chunk..v.len()).step_by(chunk).map(|b| b as u32))
+}
+
+/// [`join_sorted_chunks`] for sorted pieces ending at `boundaries` (ascending; the last
+/// piece ends at `v.len()`).
+fn join_sorted_runs<B: std::borrow::Borrow<u32>>(
+    v: &mut [(u64, u32)],
+    boundaries: impl Iterator<Item = B>,
+) -> bool {
+    let mut budget = 4 * v.len() + 64;
+    let mut sorted_to = 0;
+    for boundary in boundaries {
+        let boundary = *boundary.borrow() as usize;
+        if boundary >= v.len() {
+            break;
+        }
+        let mut i = sorted_to.max(boundary).max(1);
+        while i < v.len() && v[i - 1] > v[i] {
+            let x = v[i];
+            let mut j = i;
+            while j > 0 && v[j - 1] > x {
+                v[j] = v[j - 1];
+                j -= 1;
+            }
+            v[j] = x;
+            let moved = i - j;
+            if moved > budget {
+                return false;
+            }
+            budget -= moved;
+            i += 1;
+        }
+        sorted_to = i;
+    }
+    true
+}
+
+/// Sorts `v`, sorted between consecutive `starts` (ascending; pieces end at the next start
+/// or at `v.len()`), by merging at each start only the out-of-place zone: the end of the sorted
+/// prefix above the piece's first pair, and the start of the piece below the prefix's last pair
+/// (found by binary search; the first moves through `scratch`). O(zone) per start, where
+/// insertion would be O(zone²) (a particle that changed rows at a piece boundary is passed by
+/// the whole start of the next row).
+fn merge_sorted_runs(v: &mut [(u64, u32)], starts: &[u32], scratch: &mut Vec<(u64, u32)>) {
+    for (k, &b) in starts.iter().enumerate() {
+        let b = b as usize;
+        if b == 0 || b >= v.len() || v[b - 1] <= v[b] {
+            continue;
+        }
+        let e = starts
+            .get(k + 1)
+            .map_or(v.len(), |&e| (e as usize).min(v.len()));
+        let i0 = v[..b].partition_point(|x| *x <= v[b]);
+        let j1 = b + v[b..e].partition_point(|x| *x < v[b - 1]);
+        scratch.clear();
+        scratch.extend_from_slice(&v[i0..b]);
+        let (mut out, mut r) = (i0, b);
+        for &t in scratch.iter() {
+            while r < j1 && v[r] < t {
+                v[out] = v[r];
+                out += 1;
+                r += 1;
+            }
+            v[out] = t;
+            out += 1;
+        }
+    }
+}
+
+/// Merges the sorted `extra` into the sorted `v` (through `scratch`, which takes `v`'s old
+/// buffer).
+fn merge_into(v: &mut Vec<(u64, u32)>, extra: &[(u64, u32)], scratch: &mut Vec<(u64, u32)>) {
+    scratch.clear();
+    scratch.reserve(v.len() + extra.len());
+    let (mut i, mut j) = (0, 0);
+    while i < v.len() && j < extra.len() {
+        if v[i] <= extra[j] {
+            scratch.push(v[i]);
+            i += 1;
+        } else {
+            scratch.push(extra[j]);
+            j += 1;
+        }
+    }
+    scratch.extend_from_slice(&v[i..]);
+    scratch.extend_from_slice(&extra[j..]);
+    std::mem::swap(v, scratch);
 }
 
 /// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
 /// chunks of it, in parallel; false if some chunk gave up.
 fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
-    const CHUNK: usize = 4096;
+    const CHUNK: usize = SORT_CHUNK;
     order
         .par_chunks_mut(CHUNK)
         .zip(pos.par_chunks(CHUNK))
@@ -253,7 +448,7 @@ fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) ->
 /// Insertion sort for input that is already almost in order (the previous step's order, with
 /// particles that crossed a 1/256 d boundary out of place): O(N + moves). Gives up, leaving a
 /// permutation of the input, once the moves exceed a few per element.
-fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
+pub(crate) fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
     let mut budget = 4 * v.len() + 64;
     for i in 1..v.len() {
         let x = v[i];
@@ -316,6 +511,66 @@ impl NeighbourGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn joined_chunks_equal_a_full_sort() {
+        // Pieces of 8, each sorted, with pairs displaced across one and several boundaries
+        // (a pair moving two pieces back exercises an insertion running past a boundary).
+        let mut rng = 12345u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            rng >> 33
+        };
+        for len in [1usize, 7, 8, 9, 40, 63] {
+            let mut v: Vec<(u64, u32)> = (0..len).map(|i| (10 * i as u64, i as u32)).collect();
+            for _ in 0..len / 3 {
+                let i = next() as usize % len;
+                v[i].0 = v[i].0.saturating_sub(next() % 200);
+            }
+            for piece in v.chunks_mut(8) {
+                piece.sort_unstable();
+            }
+            let mut expected = v.clone();
+            expected.sort_unstable();
+            let mut merged = v.clone();
+            assert!(join_sorted_chunks(&mut v, 8));
+            assert_eq!(v, expected, "len {len}");
+            let starts: Vec<u32> = (8..len as u32).step_by(8).collect();
+            merge_sorted_runs(&mut merged, &starts, &mut Vec::new());
+            assert_eq!(merged, expected, "merged, len {len}");
+        }
+    }
+
+    #[test]
+    fn key_window_holds_exactly_the_keys_the_box_search_visits() {
+        // A lattice crossing the box edges at 1/7 d steps, boxes with edges on and off it,
+        // far from the origin too: membership must agree key for key.
+        let inv_d = 4.0;
+        for origin in [Vec2::ZERO, Vec2::new(10_000.0, -10_000.0)] {
+            let mut keys: Vec<u64> = (0..60)
+                .flat_map(|i| (0..60).map(move |j| (i, j)))
+                .map(|(i, j)| {
+                    let p = origin + Vec2::new(i as f32, j as f32) * (0.25 / 7.0);
+                    key_of_scaled(inv_d * p.x, inv_d * p.y)
+                })
+                .collect();
+            keys.sort_unstable();
+            for (lo, hi) in [(0.3f32, 1.2f32), (0.25, 0.5), (-0.2, 0.9)] {
+                let (lower, upper) = (origin + Vec2::splat(lo), origin + Vec2::new(hi, lo + 0.4));
+                let mut visited = vec![false; keys.len()];
+                keys_in_box(&keys, lower, upper, inv_d, |i| visited[i] = true);
+                let window = KeyWindow::of_box(lower, upper, inv_d);
+                let inside: Vec<bool> = keys.iter().map(|&k| window.contains(k)).collect();
+                assert!(
+                    visited.iter().any(|&v| v),
+                    "box {lo}..{hi} visits something"
+                );
+                assert_eq!(visited, inside, "box {lo}..{hi} at {origin}");
+            }
+        }
+    }
 
     #[test]
     fn key_matches_liquidfun_tag_order_inside_window() {

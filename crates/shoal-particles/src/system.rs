@@ -3,7 +3,9 @@
 
 use crate::bodies::FluidBodies;
 use crate::config::{ParticleSystemDef, StepConsts};
-use crate::coupling::{solve_collision, update_body_contacts, BodyContact, NearFixtures};
+use crate::coupling::{
+    collide_deferred, solve_collision, update_body_contacts, BodyContact, NearFixtures,
+};
 use crate::error::{check_finite_vec, ParticleError};
 use crate::grid::{Contact, Grid};
 use crate::group::{GroupId, ParticleGroupDef};
@@ -347,10 +349,15 @@ impl ParticleSystem {
             parallel,
             ties,
         );
-        let (order, keys) = (&self.grid.order, &mut self.grid.keys);
-        // The keys are split out alongside the gathers (one parallel region for both).
-        self.parts
-            .permute(order, parallel, || Grid::extract_keys(order, keys));
+        let g = &mut self.grid;
+        let (order, keys) = (&g.order, &mut g.keys);
+        let (bounds, lists) = (&mut g.strip_bounds, &mut g.strip_contacts);
+        // The keys are split out and cut into strips alongside the gathers (one parallel
+        // region for all).
+        self.parts.permute(order, parallel, || {
+            Grid::extract_keys(order, keys);
+            crate::grid::build_strips(keys, bounds, lists);
+        });
     }
 
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
@@ -382,7 +389,6 @@ impl ParticleSystem {
                 return Ok(());
             }
             let t_sort = clock.lap();
-            self.grid.build_strips();
             let parts = &mut self.parts;
             let (pos, w, h) = (&parts.pos, &mut parts.weight, &mut parts.pressure);
             let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
@@ -422,7 +428,7 @@ impl ParticleSystem {
                 stages::solve_gravity(&mut self.parts, &k, mode);
             }
             let t_weight = clock.lap();
-            let (body_list, _) = bodies.parts_mut();
+            let (body_list, fixtures) = bodies.parts_mut();
             stages::solve_pressure(
                 &mut self.parts,
                 &self.grid,
@@ -432,6 +438,16 @@ impl ParticleSystem {
                 mode,
             );
             let t_pressure = clock.lap();
+            let first = iteration == 0;
+            let mut order = std::mem::take(&mut self.grid.order);
+            let mut order_ready = false;
+            let end = stages::EndOfStep {
+                near: &self.near,
+                fixtures,
+                first_iteration: first,
+                order: &mut order,
+                order_ready: &mut order_ready,
+            };
             let swept = stages::solve_damping(
                 &mut self.parts,
                 &self.grid,
@@ -439,17 +455,20 @@ impl ParticleSystem {
                 body_list,
                 &k,
                 mode,
-                &self.near.flag,
+                end,
             );
+            self.grid.order = order;
+            self.grid.order_ready = order_ready;
             let t_damping = clock.lap();
-            stages::limit_velocity(&mut self.parts, &k, mode);
-            let first = iteration == 0;
-            solve_collision(&mut self.parts, &self.grid, bodies, &k, first, swept);
-            if parallel {
-                // The damping pass moved every particle but these.
-                stages::integrate_near(&mut self.parts, &k, &self.near.list);
+            if let Some(query) = swept {
+                // The damping pass moved every particle and ran `SolveCollision` on those
+                // near a fixture, but for a rare few that needed the swept box.
+                let keys = &self.grid.keys;
+                collide_deferred(&mut self.parts, keys, &self.near, bodies, &k, first, &query);
                 self.near.clear();
             } else {
+                stages::limit_velocity(&mut self.parts, &k, mode);
+                solve_collision(&mut self.parts, &self.grid, bodies, &k, first, None);
                 stages::integrate(&mut self.parts, &k, mode);
             }
             let t_collision = clock.lap();
@@ -513,6 +532,51 @@ mod tests {
         );
         s.destroy_particle(a).unwrap();
         assert!(s.create_particle(Vec2::Y, Vec2::ZERO, 0).is_ok());
+    }
+
+    #[test]
+    fn keys_left_by_the_damping_pass_sort_like_fresh_ones() {
+        // Exact: the same pairs, and (key, slot) pairs are unique, so one sorted order.
+        let (mut s, mut bodies) = crate::scenes::tank(5.0, 2, SolverMode::Parallel).unwrap();
+        for _ in 0..20 {
+            s.step(0.001, &mut bodies).unwrap();
+        }
+        assert!(s.grid.order_ready, "the damping pass left the next keys");
+        let inv_d = 1.0 / s.def.diameter();
+        let key = |(i, p): (usize, &Vec2)| {
+            let k = crate::grid::key_of_scaled(inv_d * p.x, inv_d * p.y);
+            (k, i as u32)
+        };
+        let mut fresh: Vec<_> = s.parts.pos.iter().enumerate().map(key).collect();
+        fresh.sort_unstable();
+        s.grid
+            .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
+        assert_eq!(s.grid.order, fresh);
+        // Again after destroying some particles and creating others (one of them destroyed
+        // too): the left keys lose the destroyed ones and take the new ones in.
+        s.step(0.001, &mut bodies).unwrap();
+        assert!(s.grid.order_ready);
+        for slot in (0..s.len()).step_by(97) {
+            s.parts.destroy(slot);
+        }
+        for i in 0..5 {
+            let p = Vec2::new(-2.0 + 0.9 * i as f32, 1.3 - 0.4 * i as f32);
+            s.create_particle(p, Vec2::ZERO, 0).unwrap();
+        }
+        s.parts.destroy(s.len() - 2);
+        let live = |(i, _): &(usize, &Vec2)| !s.parts.zombie[*i];
+        let mut fresh: Vec<_> = s
+            .parts
+            .pos
+            .iter()
+            .enumerate()
+            .filter(live)
+            .map(key)
+            .collect();
+        fresh.sort_unstable();
+        s.grid
+            .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
+        assert_eq!(s.grid.order, fresh);
     }
 
     #[test]
