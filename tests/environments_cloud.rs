@@ -471,9 +471,11 @@ fn momentum_neutral_restoring_adds_no_momentum() {
     };
     let plain = change(false);
     let neutral = change(true);
-    // The plain spring's push on the halo sums to 8.9 m/s over the particles (measured);
-    // taken back, f32 round-off of the 1,400-term sums remains (measured 0.0033): 1e-3 of the
-    // plain push leaves a margin of about 3.
+    eprintln!("momentum change: plain spring {plain}, momentum-neutral spring {neutral}");
+    // The plain spring's push on the halo sums to 9.4 m/s over the particles (measured in the
+    // default 1,040-particle cloud; 8.9 in the former 1,400-particle one); taken back, f32
+    // round-off of the 1,040-term sums remains (measured 0.0012; 0.0033 at 1,400): 1e-3 of
+    // the plain push leaves a margin of about 3 at the larger cloud's round-off.
     assert!(
         plain > 1.0,
         "plain spring changed the momentum by only {plain}"
