@@ -75,15 +75,16 @@ struct Args {
     /// Worker threads (runs in parallel).
     #[arg(long, default_value_t = 2)]
     threads: usize,
-    /// Steps timed per configuration for the cost column: the synchronous gait from the
-    /// origin, after its 0.7 s start, alone on one thread (the sweep's runs share the cores,
-    /// so their own wall times depend on what ran beside them). 0: cost from the runs.
+    /// Steps timed per block for the cost column: the synchronous gait from the origin, after
+    /// its 0.7 s start, alone on one thread, the median of three consecutive blocks (the
+    /// sweep's runs share the cores, so their own wall times depend on what ran beside them).
+    /// 0: cost from the runs.
     #[arg(long, default_value_t = 1000)]
     cost_steps: u64,
 }
 
 /// Wall seconds per simulated second of `config`'s synchronous gait, measured alone on one
-/// thread over `steps` steps after the 0.7 s unactuated start.
+/// thread: the median of three blocks of `steps` steps after the 0.7 s unactuated start.
 fn measure_cost(config: &Config, steps: u64) -> Result<f64, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -104,9 +105,15 @@ fn measure_cost(config: &Config, steps: u64) -> Result<f64, String> {
         .map_err(|e| e.to_string())?;
         let warm_up = (0.7 / settings.dt as f64).round() as u64;
         sim.run(warm_up).map_err(|e| e.to_string())?;
-        let clock = std::time::Instant::now();
-        sim.run(steps).map_err(|e| e.to_string())?;
-        Ok(clock.elapsed().as_secs_f64() / (steps as f64 * settings.dt as f64))
+        // Three timed blocks of the continuing run; the median resists a burst of other work.
+        let mut blocks = [0.0f64; 3];
+        for block in &mut blocks {
+            let clock = std::time::Instant::now();
+            sim.run(steps).map_err(|e| e.to_string())?;
+            *block = clock.elapsed().as_secs_f64() / (steps as f64 * settings.dt as f64);
+        }
+        blocks.sort_by(f64::total_cmp);
+        Ok(blocks[1])
     })
 }
 
@@ -631,7 +638,7 @@ fn markdown(rows: &[(Config, Row)], args: &Args) -> String {
         args.gait_duration,
         if args.cost_steps > 0 {
             format!(
-                "of the synchronous gait from the origin, {} steps after its 0.7 s start, each configuration alone on one thread",
+                "of the synchronous gait from the origin, the median of three blocks of {} steps after its 0.7 s start, each configuration alone on one thread",
                 args.cost_steps
             )
         } else {
