@@ -23,6 +23,8 @@
 //!
 //! Units are SI: metres, kilograms (densities per m², this is 2D), seconds.
 
+mod awake;
+pub use awake::steps_with_awake_worker;
 pub mod bodies;
 pub mod config;
 pub mod coupling;

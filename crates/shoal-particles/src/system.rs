@@ -368,9 +368,9 @@ impl ParticleSystem {
             // to a pool thread and sleep until woken (on one thread, half a small cloud's step
             // was spent in those context switches); entering the pool once per step runs the
             // regions on a worker, which joins them without sleeping.
-            return rayon::scope(|_| self.solve(dt, bodies));
+            return rayon::scope(|_| crate::awake::with_awake_worker(|| self.solve(dt, bodies)));
         }
-        self.solve(dt, bodies)
+        crate::awake::with_awake_worker(|| self.solve(dt, bodies))
     }
 
     fn solve(&mut self, dt: f32, bodies: &mut FluidBodies) -> ParticleResult<()> {
