@@ -160,20 +160,19 @@ impl Simulation {
                 self.world
                     .step(h, s.velocity_iterations, s.position_iterations)?;
             }
-            self.steps += 1;
-            return self.check_stable();
+        } else {
+            self.environment
+                .prepare_step(&mut self.world, &self.swimmer, s.dt)?;
+            let step = self
+                .world
+                .begin_step(s.dt, s.velocity_iterations, s.position_iterations)?;
+            if let Some(fluid) = self.environment.fluid_mut() {
+                self.coupling.gather(&self.world, fluid);
+                fluid.step(s.dt, &mut self.coupling.bodies)?;
+                self.coupling.write_back(&mut self.world)?;
+            }
+            self.world.finish_step(&step);
         }
-        self.environment
-            .prepare_step(&mut self.world, &self.swimmer, s.dt)?;
-        let step = self
-            .world
-            .begin_step(s.dt, s.velocity_iterations, s.position_iterations)?;
-        if let Some(fluid) = self.environment.fluid_mut() {
-            self.coupling.gather(&self.world, fluid);
-            fluid.step(s.dt, &mut self.coupling.bodies)?;
-            self.coupling.write_back(&mut self.world)?;
-        }
-        self.world.finish_step(&step);
         self.steps += 1;
         self.check_stable()
     }

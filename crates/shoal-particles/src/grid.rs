@@ -354,18 +354,9 @@ fn join_sorted_runs<B: std::borrow::Borrow<u32>>(
         }
         let mut i = sorted_to.max(boundary).max(1);
         while i < v.len() && v[i - 1] > v[i] {
-            let x = v[i];
-            let mut j = i;
-            while j > 0 && v[j - 1] > x {
-                v[j] = v[j - 1];
-                j -= 1;
-            }
-            v[j] = x;
-            let moved = i - j;
-            if moved > budget {
+            if !insert_back(v, i, &mut budget) {
                 return false;
             }
-            budget -= moved;
             i += 1;
         }
         sorted_to = i;
@@ -450,20 +441,26 @@ fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) ->
 /// permutation of the input, once the moves exceed a few per element.
 pub(crate) fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
     let mut budget = 4 * v.len() + 64;
-    for i in 1..v.len() {
-        let x = v[i];
-        let mut j = i;
-        while j > 0 && v[j - 1] > x {
-            v[j] = v[j - 1];
-            j -= 1;
-        }
-        v[j] = x;
-        let moved = i - j;
-        if moved > budget {
-            return false;
-        }
-        budget -= moved;
+    (1..v.len()).all(|i| insert_back(v, i, &mut budget))
+}
+
+/// One insertion-sort step: moves `v[i]` back past the larger entries before it (`v[..i]` is
+/// sorted) and charges the places moved to `budget`; false, leaving a permutation, once a
+/// move exceeds what is left of it.
+#[inline(always)]
+fn insert_back(v: &mut [(u64, u32)], i: usize, budget: &mut usize) -> bool {
+    let x = v[i];
+    let mut j = i;
+    while j > 0 && v[j - 1] > x {
+        v[j] = v[j - 1];
+        j -= 1;
     }
+    v[j] = x;
+    let moved = i - j;
+    if moved > *budget {
+        return false;
+    }
+    *budget -= moved;
     true
 }
 
