@@ -39,6 +39,20 @@ struct Args {
     /// Solver ordering.
     #[arg(long, value_enum, default_value_t = Mode::Fast)]
     mode: Mode,
+    /// Also print a hash of every particle's position and velocity bits at the end (to check
+    /// that a faster build or another thread count gives bit-identical states).
+    #[arg(long)]
+    hash: bool,
+}
+
+/// FNV-1a over the bits of the positions and velocities, in slot order.
+fn state_hash(system: &shoal_particles::ParticleSystem) -> u64 {
+    let words = system.positions().iter().chain(system.velocities());
+    words
+        .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
+        .fold(0xcbf2_9ce4_8422_2325, |h: u64, w| {
+            (h ^ u64::from(w)).wrapping_mul(0x0100_0000_01b3)
+        })
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -98,5 +112,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         contacts as f64 / steps,
         n as f64 / (median * 1e-3)
     );
+    if args.hash {
+        println!("STATE_HASH={:016x}", state_hash(&system));
+    }
     Ok(())
 }

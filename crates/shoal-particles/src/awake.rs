@@ -22,6 +22,13 @@ pub fn steps_with_awake_worker() -> usize {
     KEPT_AWAKE.load(Ordering::Relaxed)
 }
 
+/// Pauses between two looks for work by the worker kept awake. Each look (`yield_now`) reads
+/// the other worker's job queue, which that worker writes at every fork and join; looking
+/// after every single pause slowed the stepping thread's own jobs by up to a third
+/// (timestamps per job, docs/performance.md), while a few pauses cost under a microsecond of
+/// wake-up.
+const PAUSES_BETWEEN_LOOKS: usize = 8;
+
 struct Stepping;
 
 impl Drop for Stepping {
@@ -59,7 +66,9 @@ pub(crate) fn with_awake_worker<R: Send>(step: impl FnOnce() -> R + Send) -> R {
         || {
             while !done.load(Ordering::Acquire) {
                 if rayon::yield_now() != Some(rayon::Yield::Executed) {
-                    std::hint::spin_loop();
+                    for _ in 0..PAUSES_BETWEEN_LOOKS {
+                        std::hint::spin_loop();
+                    }
                 }
             }
         },

@@ -161,10 +161,11 @@ impl Grid {
         let old_len = self.order.len();
         let bounds = &mut self.run_bounds;
         bounds.clear();
+        // The ranges of the odd-strip jobs (the first also holds strip 0).
         let mut starts = self
             .strip_bounds
             .iter()
-            .skip(1)
+            .skip(1 + crate::strips::SPAN)
             .step_by(crate::strips::SPAN);
         if any_zombie {
             let mut next = starts.next().map_or(usize::MAX, |&b| b as usize);
@@ -196,12 +197,6 @@ impl Grid {
             fresh.sort_unstable();
             merge_into(&mut self.order, fresh, &mut self.merged);
         }
-    }
-
-    /// The sorted keys out of `order` into `keys`.
-    pub fn extract_keys(order: &[(u64, u32)], keys: &mut Vec<u64>) {
-        keys.clear();
-        keys.extend(order.iter().map(|&(k, _)| k));
     }
 
     /// Cuts the sorted slots into strips, one per non-empty row.
@@ -242,7 +237,15 @@ pub(crate) fn build_strips(keys: &[u64], bounds: &mut Vec<u32>, lists: &mut Vec<
         bounds.push(start as u32);
         let next_row = key_row(keys[start]) + 1;
         let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
-        start += keys[start..].partition_point(|&k| k < next_key);
+        // Galloping from the row's start: a row is a few hundred slots, and a search over
+        // all the keys left would miss the cache at every probe.
+        let mut step = 64;
+        while start + step < n && keys[start + step] < next_key {
+            start += step;
+            step *= 2;
+        }
+        let end = (start + step + 1).min(n);
+        start += keys[start..end].partition_point(|&k| k < next_key);
     }
     bounds.push(n as u32);
     let strips = bounds.len() - 1;

@@ -104,15 +104,14 @@ impl Grid {
             || crate::strips::for_chunks(weight, aux, carry, lists, bounds, &job),
             || side(keys),
         );
-        let mut s = crate::strips::CHUNK;
-        while s < strips {
-            let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);
-            for (w, c) in weight[lo..hi].iter_mut().zip(&self.weight_carry[lo..hi]) {
+        let carry = &self.weight_carry;
+        let add_carry = |lo: usize, w: &mut [f32], aux: &mut [A]| {
+            for (w, c) in w.iter_mut().zip(&carry[lo..]) {
                 *w += *c;
             }
-            rows_done(&weight[lo..hi], &mut aux[lo..hi]);
-            s += crate::strips::CHUNK;
-        }
+            rows_done(w, aux);
+        };
+        crate::strips::for_carried_strips(weight, aux, bounds, &add_carry);
         let longest = self.strip_contacts[..strips]
             .iter()
             .map(Vec::len)

@@ -35,8 +35,8 @@ where
 /// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
 /// touches it any more (in the parallel mode while its rows are still in cache, in the same
 /// parallel pass; `aux` holds more per-particle arrays as long as `data`, cut like it).
-/// `finish` must treat particles independently, and is called on contiguous slot ranges: the
-/// first row, then (in the parallel mode) the rows of each odd-strip job.
+/// `finish` must treat particles independently, and is called on contiguous slot ranges: all
+/// of them at once in liquidfun's order, the rows of each odd-strip job in the parallel mode.
 fn contact_pass_then<T, A, B, C, F, G>(
     grid: &Grid,
     mode: SolverMode,
@@ -90,14 +90,17 @@ fn contact_pass_then<T, A, B, C, F, G>(
             for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, 0, &even);
             // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
             // done in the first phase and their last contacts (from the row below) are in
-            // this job, so all of them are final when it ends. Only row 0 is in no such job.
+            // this job, so all of them are final when it ends. The first job also holds row
+            // 0, final since the first phase.
             let odd = |s: usize, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
                 job(s, offset, piece);
                 finish(offset, piece, aux);
             };
+            if strips < 2 {
+                finish(0, data, (a, b, c));
+                return;
+            }
             for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, 1, &odd);
-            let r = ..bounds.get(1).map_or(0, |&b| b as usize);
-            finish(0, &mut data[r], (&mut a[r], &mut b[r], &mut c[r]));
         }
     }
 }
@@ -419,14 +422,13 @@ fn solve_pressure_chunked(
     let (mut rows, mut units) = (vec![(); strips], vec![(); h.len()]);
     let vel = &mut parts.vel;
     crate::strips::for_chunks(vel, &mut units, carry, &mut rows, bounds, &job);
-    let mut s = crate::strips::CHUNK;
-    while s < strips {
-        let (lo, hi) = (bounds[s] as usize, bounds[s + 1] as usize);
-        for (v, c) in vel[lo..hi].iter_mut().zip(&carry[lo..hi]) {
+    let carry = &*carry;
+    let add_carry = |lo: usize, v: &mut [Vec2], _: &mut [()]| {
+        for (v, c) in v.iter_mut().zip(&carry[lo..]) {
             *v += *c;
         }
-        s += crate::strips::CHUNK;
-    }
+    };
+    crate::strips::for_carried_strips(vel, &mut units, bounds, &add_carry);
 }
 
 /// [`run_list`] where `f(contact, of_a(a), &mut data[a], data)` updates the `b` side itself

@@ -46,9 +46,10 @@ pub(crate) struct Particles {
     handle_slot: Vec<u32>,
     handle_generation: Vec<u32>,
     free_handles: Vec<u32>,
-    /// Scratch of `permute`; between steps also the pressure stage's carry.
+    /// The pressure stage's carry.
     pub(crate) scratch_vec2: Vec<Vec2>,
-    scratch_u32: Vec<u32>,
+    /// Where `permute` writes.
+    renumbered: Renumbered,
 }
 
 impl Particles {
@@ -133,10 +134,15 @@ impl Particles {
         }
     }
 
-    /// Renumbers slots: new slot `i` takes old slot `perm[i].1`. Slots missing from `perm` must
-    /// be zombies; their handles are freed. Weight and pressure are not carried (recomputed each
-    /// step). `side` runs alongside (the grid's key extraction).
-    pub fn permute(&mut self, perm: &[(u64, u32)], parallel: bool, side: impl FnOnce() + Send) {
+    /// Renumbers slots: new slot `i` takes old slot `perm[i].1`, and `keys[i]` gets
+    /// `perm[i].0`. Slots missing from `perm` must be zombies; their handles are freed. Weight
+    /// and pressure are not carried (recomputed each step).
+    ///
+    /// In parallel the new slots are cut into ranges, each copying all its arrays: `perm` is
+    /// nearly the identity, so a range reads what the same thread wrote last step (the strip
+    /// jobs split the slots the same way), instead of one thread copying arrays the other
+    /// wrote. Every entry is a plain copy, so the result does not depend on the thread count.
+    pub fn permute(&mut self, perm: &[(u64, u32)], keys: &mut Vec<u64>, parallel: bool) {
         if self.zombie_count > 0 {
             for slot in 0..self.len() {
                 if self.zombie[slot] {
@@ -150,59 +156,44 @@ impl Particles {
         }
         let n = perm.len();
         let has_force = self.has_force;
-        // Two tasks (one wake-up of a worker instead of one per array): the Vec2 arrays in
-        // one, the u32 arrays and the handle table in the other. Each gather is a plain
-        // copy, so the result does not depend on the thread count.
-        let vec2s = |scratch: &mut Vec<Vec2>,
-                     pos: &mut Vec<Vec2>,
-                     vel: &mut Vec<Vec2>,
-                     force: &mut Vec<Vec2>| {
-            gather(pos, scratch, perm);
-            gather(vel, scratch, perm);
-            if has_force {
-                gather(force, scratch, perm);
-            } else {
-                force.truncate(n);
-            }
+        let s = &mut self.renumbered;
+        s.pos.resize(n, Vec2::ZERO);
+        s.vel.resize(n, Vec2::ZERO);
+        s.force.resize(if has_force { n } else { 0 }, Vec2::ZERO);
+        s.group.resize(n, 0);
+        s.color.resize(n, 0);
+        s.handle.resize(n, 0);
+        keys.resize(n, 0);
+        let from = Columns {
+            pos: &self.pos,
+            vel: &self.vel,
+            force: &self.force,
+            group: &self.group,
+            color: &self.color,
+            handle: &self.handle,
         };
-        let u32s = |scratch: &mut Vec<u32>,
-                    group: &mut Vec<u32>,
-                    color: &mut Vec<u32>,
-                    handle: &mut Vec<u32>,
-                    handle_slot: &mut [u32]| {
-            gather(group, scratch, perm);
-            gather(color, scratch, perm);
-            gather(handle, scratch, perm);
-            for (slot, &h) in handle.iter().enumerate() {
-                handle_slot[h as usize] = slot as u32;
-            }
+        let to = ColumnsMut {
+            pos: &mut s.pos,
+            vel: &mut s.vel,
+            force: &mut s.force,
+            group: &mut s.group,
+            color: &mut s.color,
+            handle: &mut s.handle,
+            keys,
         };
-        let (sv, pos, vel, force) = (
-            &mut self.scratch_vec2,
-            &mut self.pos,
-            &mut self.vel,
-            &mut self.force,
-        );
-        let (su, group, color, handle, handle_slot) = (
-            &mut self.scratch_u32,
-            &mut self.group,
-            &mut self.color,
-            &mut self.handle,
-            &mut self.handle_slot[..],
-        );
-        if parallel {
-            rayon::join(
-                || vec2s(sv, pos, vel, force),
-                || {
-                    u32s(su, group, color, handle, handle_slot);
-                    side();
-                },
-            );
+        let slots = HandleSlots(self.handle_slot.as_mut_ptr(), self.handle_slot.len());
+        gather_range(perm, &from, to, 0, parallel, &slots);
+        std::mem::swap(&mut self.pos, &mut s.pos);
+        std::mem::swap(&mut self.vel, &mut s.vel);
+        if has_force {
+            std::mem::swap(&mut self.force, &mut s.force);
         } else {
-            vec2s(sv, pos, vel, force);
-            u32s(su, group, color, handle, handle_slot);
-            side();
+            // No force is pending, so every entry is zero.
+            self.force.truncate(n);
         }
+        std::mem::swap(&mut self.group, &mut s.group);
+        std::mem::swap(&mut self.color, &mut s.color);
+        std::mem::swap(&mut self.handle, &mut s.handle);
         self.zombie.clear();
         self.zombie.resize(n, false);
         self.weight.resize(n, 0.0);
@@ -210,9 +201,120 @@ impl Particles {
     }
 }
 
-/// `data = [data[perm[0].1], data[perm[1].1], ...]`, through a reused scratch buffer.
-fn gather<T: Copy>(data: &mut Vec<T>, scratch: &mut Vec<T>, perm: &[(u64, u32)]) {
-    scratch.clear();
-    scratch.extend(perm.iter().map(|&(_, i)| data[i as usize]));
-    std::mem::swap(data, scratch);
+/// The renumbered arrays of `Particles::permute`, swapped in once filled.
+#[derive(Default)]
+pub(crate) struct Renumbered {
+    pos: Vec<Vec2>,
+    vel: Vec<Vec2>,
+    force: Vec<Vec2>,
+    group: Vec<u32>,
+    color: Vec<u32>,
+    handle: Vec<u32>,
+}
+
+/// The arrays read by the renumbering.
+struct Columns<'a> {
+    pos: &'a [Vec2],
+    vel: &'a [Vec2],
+    force: &'a [Vec2],
+    group: &'a [u32],
+    color: &'a [u32],
+    handle: &'a [u32],
+}
+
+/// A range of new slots of every renumbered array (`force` is empty when no force is
+/// pending).
+struct ColumnsMut<'a> {
+    pos: &'a mut [Vec2],
+    vel: &'a mut [Vec2],
+    force: &'a mut [Vec2],
+    group: &'a mut [u32],
+    color: &'a mut [u32],
+    handle: &'a mut [u32],
+    keys: &'a mut [u64],
+}
+
+impl<'a> ColumnsMut<'a> {
+    fn split_at(self, mid: usize) -> (ColumnsMut<'a>, ColumnsMut<'a>) {
+        let (p0, p1) = self.pos.split_at_mut(mid);
+        let (v0, v1) = self.vel.split_at_mut(mid);
+        let (f0, f1) = self.force.split_at_mut(mid.min(self.force.len()));
+        let (g0, g1) = self.group.split_at_mut(mid);
+        let (c0, c1) = self.color.split_at_mut(mid);
+        let (h0, h1) = self.handle.split_at_mut(mid);
+        let (k0, k1) = self.keys.split_at_mut(mid);
+        (
+            ColumnsMut {
+                pos: p0,
+                vel: v0,
+                force: f0,
+                group: g0,
+                color: c0,
+                handle: h0,
+                keys: k0,
+            },
+            ColumnsMut {
+                pos: p1,
+                vel: v1,
+                force: f1,
+                group: g1,
+                color: c1,
+                handle: h1,
+                keys: k1,
+            },
+        )
+    }
+}
+
+/// The handle table, written by several ranges at once.
+struct HandleSlots(*mut u32, usize);
+
+// SAFETY: the ranges of `gather_range` write entries of distinct handles only (see there).
+unsafe impl Sync for HandleSlots {}
+
+/// Fewest new slots a parallel renumbering range copies.
+const RENUMBER_MIN: usize = 4096;
+
+/// Fills new slots `offset ..` of `to` from `from` through `perm`, and points their handles'
+/// table entries at them; in parallel if asked, by halves down to [`RENUMBER_MIN`] slots.
+fn gather_range(
+    perm: &[(u64, u32)],
+    from: &Columns<'_>,
+    to: ColumnsMut<'_>,
+    offset: usize,
+    parallel: bool,
+    slots: &HandleSlots,
+) {
+    let n = to.pos.len();
+    if parallel && n >= 2 * RENUMBER_MIN {
+        let mid = n / 2;
+        let (left, right) = to.split_at(mid);
+        rayon::join(
+            || gather_range(perm, from, left, offset, true, slots),
+            || gather_range(perm, from, right, offset + mid, true, slots),
+        );
+        return;
+    }
+    let perm = &perm[offset..offset + n];
+    for (i, &(key, old)) in perm.iter().enumerate() {
+        let old = old as usize;
+        to.pos[i] = from.pos[old];
+        to.vel[i] = from.vel[old];
+        to.group[i] = from.group[old];
+        to.color[i] = from.color[old];
+        let h = from.handle[old];
+        to.handle[i] = h;
+        to.keys[i] = key;
+        assert!(
+            (h as usize) < slots.1,
+            "handle {h} outside the handle table"
+        );
+        // SAFETY: `h` is inside the table (checked), and each live slot holds its own handle
+        // (the table maps live handles one to one onto slots), so no two new slots, in this
+        // range or another, write the same entry.
+        unsafe { *slots.0.add(h as usize) = (offset + i) as u32 };
+    }
+    for (i, f) in to.force.iter_mut().enumerate() {
+        *f = from.force[perm[i].1 as usize];
+    }
 }

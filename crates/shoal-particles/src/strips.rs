@@ -17,7 +17,10 @@ pub(crate) type Aux<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
 
 /// Calls `f(s, first_slot, slots, aux)` for `s = parity, parity + SPAN, ...`, where `slots` is
 /// the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])` and `aux` the same
-/// slots of each array of `aux`; `f` handles strips `s, s + 2, ..., s + SPAN - 2`.
+/// slots of each array of `aux`; `f` handles strips `s, s + 2, ..., s + SPAN - 2`. The first
+/// job's slots start at 0: for parity 1 they also hold strip 0, which no odd-strip contact
+/// touches (so a job that finishes its particles after its contacts can finish strip 0 too,
+/// instead of a serial pass after the phase).
 pub(crate) fn for_parity<T, A, B, C, F>(
     data: &mut [T],
     aux: Aux<'_, A, B, C>,
@@ -57,7 +60,11 @@ fn run<T, A, B, C, F>(
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
         let s = parity + SPAN * k0;
-        let lo = bounds[s] as usize - offset;
+        let lo = if k0 == 0 {
+            0
+        } else {
+            bounds[s] as usize - offset
+        };
         let hi = bounds[(s + SPAN).min(strips)] as usize - offset;
         let aux = (&mut a[lo..hi], &mut b[lo..hi], &mut c[lo..hi]);
         f(s, lo + offset, &mut data[lo..hi], aux);
@@ -177,6 +184,48 @@ fn run_chunks<T, A, L, F>(
     );
 }
 
+/// Calls `f(first_slot, slots, aux)` on the first strip of every [`for_chunks`] job but the
+/// first (the strips its carries go into), all at once: the slots of one strip each.
+pub(crate) fn for_carried_strips<T, A, F>(data: &mut [T], aux: &mut [A], bounds: &[u32], f: &F)
+where
+    T: Send,
+    A: Send,
+    F: Fn(usize, &mut [T], &mut [A]) + Sync,
+{
+    let jobs = (bounds.len() - 1).div_ceil(CHUNK);
+    if jobs > 1 {
+        let lo = chunk_start(bounds, 1);
+        run_carried(&mut data[lo..], &mut aux[lo..], lo, bounds, (1, jobs), f);
+    }
+}
+
+fn run_carried<T, A, F>(
+    data: &mut [T],
+    aux: &mut [A],
+    offset: usize,
+    bounds: &[u32],
+    (k0, k1): (usize, usize),
+    f: &F,
+) where
+    T: Send,
+    A: Send,
+    F: Fn(usize, &mut [T], &mut [A]) + Sync,
+{
+    if k1 - k0 == 1 {
+        let len = bounds[CHUNK * k0 + 1] as usize - offset;
+        f(offset, &mut data[..len], &mut aux[..len]);
+        return;
+    }
+    let km = (k0 + k1) / 2;
+    let cut = chunk_start(bounds, km) - offset;
+    let (left, right) = data.split_at_mut(cut);
+    let (aleft, aright) = aux.split_at_mut(cut);
+    rayon::join(
+        || run_carried(left, aleft, offset, bounds, (k0, km), f),
+        || run_carried(right, aright, offset + cut, bounds, (km, k1), f),
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,7 +255,28 @@ mod tests {
         }
         let mut seen = seen.into_inner().unwrap();
         seen.sort();
-        assert_eq!(seen, vec![(0, 0, 18), (1, 3, 17), (8, 18, 4), (9, 20, 2)]);
+        // The first odd job also holds strip 0 (slots 0..3).
+        assert_eq!(seen, vec![(0, 0, 18), (1, 0, 20), (8, 18, 4), (9, 20, 2)]);
+    }
+
+    #[test]
+    fn carried_strips_are_the_first_of_each_later_chunk() {
+        let bounds = [0u32, 3, 5, 9, 10, 14, 15, 17, 18, 20, 22];
+        let (mut data, mut aux) = (vec![0u8; 22], vec![0u16; 22]);
+        let seen = Mutex::new(Vec::new());
+        for_carried_strips(
+            &mut data,
+            &mut aux,
+            &bounds,
+            &|lo, d: &mut [u8], a: &mut [u16]| {
+                assert_eq!(d.len(), a.len());
+                seen.lock().unwrap().push((lo, d.len()));
+            },
+        );
+        let mut seen = seen.into_inner().unwrap();
+        seen.sort();
+        // Jobs start at strips 4 (slots 10..14) and 8 (slots 18..20).
+        assert_eq!(seen, vec![(10, 4), (18, 2)]);
     }
 
     #[test]

@@ -350,14 +350,8 @@ impl ParticleSystem {
             ties,
         );
         let g = &mut self.grid;
-        let (order, keys) = (&g.order, &mut g.keys);
-        let (bounds, lists) = (&mut g.strip_bounds, &mut g.strip_contacts);
-        // The keys are split out and cut into strips alongside the gathers (one parallel
-        // region for all).
-        self.parts.permute(order, parallel, || {
-            Grid::extract_keys(order, keys);
-            crate::grid::build_strips(keys, bounds, lists);
-        });
+        self.parts.permute(&g.order, &mut g.keys, parallel);
+        crate::grid::build_strips(&g.keys, &mut g.strip_bounds, &mut g.strip_contacts);
     }
 
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
