@@ -43,9 +43,11 @@ pub(crate) fn particle_bounds(pos: &[Vec2]) -> Aabb {
 /// Rebuilds `out` from scratch: per fixture (snapshot order), per particle in key order.
 /// Fixtures are searched in parallel if asked, each into its own list of `scratch`; the lists
 /// are joined in fixture order, so the result does not depend on it.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn update_body_contacts(
     pos: &[Vec2],
     keys: &[u64],
+    bounds: Option<Aabb>,
     bodies: &FluidBodies,
     k: &StepConsts,
     out: &mut Vec<BodyContact>,
@@ -57,7 +59,11 @@ pub(crate) fn update_body_contacts(
     if nf == 0 {
         return;
     }
-    let query = particle_bounds(pos).expanded(k.diameter);
+    // Only fixtures that no particle can touch are skipped, so any box holding every particle
+    // gives the same contacts.
+    let query = bounds
+        .unwrap_or_else(|| particle_bounds(pos))
+        .expanded(k.diameter);
     if scratch.len() < nf {
         scratch.resize_with(nf, Vec::new);
     }

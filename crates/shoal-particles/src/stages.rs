@@ -256,22 +256,9 @@ pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact], k: &S
     }
 }
 
-/// The fast mode's `SolveForce` and `SolveGravity` on the velocity and force buffers, run
-/// alongside the contact search (which touches neither).
-pub(crate) fn force_and_gravity(
-    vel: &mut [Vec2],
-    force: &mut [Vec2],
-    has_force: &mut bool,
-    k: &StepConsts,
-) {
-    if *has_force {
-        let velocity_per_force = k.dt * k.particle_inv_mass;
-        for (v, f) in vel.iter_mut().zip(force.iter_mut()) {
-            *v += velocity_per_force * *f;
-            *f = Vec2::ZERO;
-        }
-        *has_force = false;
-    }
+/// The fast mode's `SolveGravity`, run alongside the contact search (which does not read
+/// velocities). Its `SolveForce` ran before it, in the renumbering (`Particles::permute`).
+pub(crate) fn solve_gravity_parallel(vel: &mut [Vec2], k: &StepConsts) {
     let g = k.gravity_dv;
     if g != Vec2::ZERO {
         vel.iter_mut().for_each(|v| *v += g);

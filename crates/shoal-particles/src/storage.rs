@@ -141,8 +141,20 @@ impl Particles {
     /// In parallel the new slots are cut into ranges, each copying all its arrays: `perm` is
     /// nearly the identity, so a range reads what the same thread wrote last step (the strip
     /// jobs split the slots the same way), instead of one thread copying arrays the other
-    /// wrote. Every entry is a plain copy, so the result does not depend on the thread count.
-    pub fn permute(&mut self, perm: &[(u64, u32)], keys: &mut Vec<u64>, parallel: bool) {
+    /// wrote. Every entry depends on its own old slot only, so the result does not depend on
+    /// the thread count.
+    ///
+    /// With `fold_force = Some(velocity_per_force)`, a pending force is applied on the way
+    /// (`v += velocity_per_force · f`, the same operation as liquidfun's `SolveForce`, which
+    /// nothing before it in the step reads velocities to notice) and cleared, instead of a
+    /// pass of its own later.
+    pub fn permute(
+        &mut self,
+        perm: &[(u64, u32)],
+        keys: &mut Vec<u64>,
+        parallel: bool,
+        fold_force: Option<f32>,
+    ) {
         if self.zombie_count > 0 {
             for slot in 0..self.len() {
                 if self.zombie[slot] {
@@ -164,7 +176,9 @@ impl Particles {
         s.color.resize(n, 0);
         s.handle.resize(n, 0);
         keys.resize(n, 0);
+        let fold = fold_force.filter(|_| has_force);
         let from = Columns {
+            fold,
             pos: &self.pos,
             vel: &self.vel,
             force: &self.force,
@@ -187,6 +201,7 @@ impl Particles {
         std::mem::swap(&mut self.vel, &mut s.vel);
         if has_force {
             std::mem::swap(&mut self.force, &mut s.force);
+            self.has_force = fold.is_none();
         } else {
             // No force is pending, so every entry is zero.
             self.force.truncate(n);
@@ -214,6 +229,8 @@ pub(crate) struct Renumbered {
 
 /// The arrays read by the renumbering.
 struct Columns<'a> {
+    /// `velocity_per_force` when the pending forces are folded into the velocities.
+    fold: Option<f32>,
     pos: &'a [Vec2],
     vel: &'a [Vec2],
     force: &'a [Vec2],
@@ -296,15 +313,24 @@ fn gather_range(
         return;
     }
     let perm = &perm[offset..offset + n];
-    for (i, &(key, old)) in perm.iter().enumerate() {
-        let old = old as usize;
-        to.pos[i] = from.pos[old];
-        to.vel[i] = from.vel[old];
-        to.group[i] = from.group[old];
-        to.color[i] = from.color[old];
-        let h = from.handle[old];
-        to.handle[i] = h;
-        to.keys[i] = key;
+    // One array at a time: a loop of one plain copy each keeps to two streams.
+    copy_through(to.pos, from.pos, perm);
+    if let Some(c) = from.fold {
+        for (v, &(_, old)) in to.vel.iter_mut().zip(perm) {
+            *v = from.vel[old as usize] + c * from.force[old as usize];
+        }
+        to.force.fill(Vec2::ZERO);
+    } else {
+        copy_through(to.vel, from.vel, perm);
+        copy_through(to.force, from.force, perm);
+    }
+    copy_through(to.group, from.group, perm);
+    copy_through(to.color, from.color, perm);
+    copy_through(to.handle, from.handle, perm);
+    for (k, &(key, _)) in to.keys.iter_mut().zip(perm) {
+        *k = key;
+    }
+    for (i, &h) in to.handle.iter().enumerate() {
         assert!(
             (h as usize) < slots.1,
             "handle {h} outside the handle table"
@@ -314,7 +340,11 @@ fn gather_range(
         // range or another, write the same entry.
         unsafe { *slots.0.add(h as usize) = (offset + i) as u32 };
     }
-    for (i, f) in to.force.iter_mut().enumerate() {
-        *f = from.force[perm[i].1 as usize];
+}
+
+/// `to[i] = from[perm[i].1]` (`to` may be shorter than `perm`: an array left empty).
+fn copy_through<T: Copy>(to: &mut [T], from: &[T], perm: &[(u64, u32)]) {
+    for (t, &(_, old)) in to.iter_mut().zip(perm) {
+        *t = from[old as usize];
     }
 }

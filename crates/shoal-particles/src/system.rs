@@ -13,7 +13,7 @@ use crate::stages;
 use crate::storage::{ParticleHandle, Particles};
 use crate::{ParticleResult, SolverMode};
 use glam::Vec2;
-use shoal_rigid::{Shape, Transform};
+use shoal_rigid::{Aabb, Shape, Transform};
 
 /// Group id of particles created outside any group.
 pub const NO_GROUP: u32 = u32::MAX;
@@ -39,6 +39,10 @@ pub struct ParticleSystem {
     grid: Grid,
     body_contacts: Vec<BodyContact>,
     body_contact_lists: Vec<Vec<BodyContact>>,
+    /// A box holding every particle, when known without a pass over them: the last damping
+    /// pass's swept box grown by a diameter (a collision can leave a particle up to
+    /// `linearSlop` outside it) and by every particle created since.
+    bounds_hint: Option<Aabb>,
     near: NearFixtures,
     group_count: u32,
     profile: Option<StageTimes>,
@@ -73,6 +77,7 @@ impl ParticleSystem {
             grid: Grid::default(),
             body_contacts: Vec::new(),
             body_contact_lists: Vec::new(),
+            bounds_hint: None,
             near: NearFixtures::default(),
             group_count: 0,
             profile: None,
@@ -143,6 +148,9 @@ impl ParticleSystem {
                 max_count: self.def.max_count,
             });
         }
+        if let Some(b) = &mut self.bounds_hint {
+            *b = b.union(&Aabb::new(p, p));
+        }
         Ok(self.parts.push(p, v, group, color))
     }
 
@@ -173,7 +181,7 @@ impl ParticleSystem {
         }
         // liquidfun re-sorts its proxies when a group is created (`UpdateContacts(true)`); the
         // order of ties carries over into the first step, so do the same.
-        self.sort_particles(1.0 / diameter);
+        self.sort_particles(1.0 / diameter, None);
         result.map(|_| (GroupId(id), handles))
     }
 
@@ -338,7 +346,9 @@ impl ParticleSystem {
 
     /// Sorts slots into key order (dropping destroyed particles), as liquidfun's
     /// `UpdateContacts` sorts its proxies.
-    fn sort_particles(&mut self, inv_diameter: f32) {
+    /// In the parallel mode a step passes `fold_force` (its `velocity_per_force`) to apply the
+    /// pending forces while the velocities are copied (see `Particles::permute`).
+    fn sort_particles(&mut self, inv_diameter: f32, fold_force: Option<f32>) {
         let mode = self.def.mode;
         let parallel = mode == SolverMode::Parallel;
         let ties = mode == SolverMode::LiquidfunOrder;
@@ -350,7 +360,8 @@ impl ParticleSystem {
             ties,
         );
         let g = &mut self.grid;
-        self.parts.permute(&g.order, &mut g.keys, parallel);
+        let fold = fold_force.filter(|_| parallel);
+        self.parts.permute(&g.order, &mut g.keys, parallel, fold);
         crate::grid::build_strips(&g.keys, &mut g.strip_bounds, &mut g.strip_contacts);
     }
 
@@ -378,7 +389,7 @@ impl ParticleSystem {
         for iteration in 0..self.def.iterations {
             let mut clock = Clock::new(self.profile.is_some());
             // Sorting into key order also drops particles destroyed since the last step.
-            self.sort_particles(k.inv_diameter);
+            self.sort_particles(k.inv_diameter, Some(k.dt * k.particle_inv_mass));
             if self.parts.len() == 0 {
                 return Ok(());
             }
@@ -387,19 +398,21 @@ impl ParticleSystem {
             let (pos, w, h) = (&parts.pos, &mut parts.weight, &mut parts.pressure);
             let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
             let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
+            let hint = self.bounds_hint.take();
             let mut body_search = |keys: &[u64]| {
-                update_body_contacts(pos, keys, bodies, &k, out, lists, parallel);
+                update_body_contacts(pos, keys, hint, bodies, &k, out, lists, parallel);
             };
             if parallel {
                 // Weights (and from them pressures) are summed as each row's contacts are
                 // found, while the body contacts are searched and the pending forces applied
                 // alongside; body weights come after.
-                let (vel, force, has_force) =
-                    (&mut parts.vel, &mut parts.force, &mut parts.has_force);
+                // The pending forces were applied by the renumbering.
+                debug_assert!(!parts.has_force);
+                let vel = &mut parts.vel;
                 let near = &mut self.near;
                 let side = |keys: &[u64]| {
                     body_search(keys);
-                    stages::force_and_gravity(vel, force, has_force, &k);
+                    stages::solve_gravity_parallel(vel, &k);
                     near.mark(keys, bodies, inv_d);
                 };
                 let pressure_of = stages::pressure_fn(&k);
@@ -455,6 +468,7 @@ impl ParticleSystem {
             self.grid.order_ready = order_ready;
             let t_damping = clock.lap();
             if let Some(query) = swept {
+                self.bounds_hint = Some(query.expanded(k.diameter));
                 // The damping pass moved every particle and ran `SolveCollision` on those
                 // near a fixture, but for a rare few that needed the swept box.
                 let keys = &self.grid.keys;

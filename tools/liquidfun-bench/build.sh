@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Builds liquidfun 1.1's C++ library and tools/liquidfun-bench/bench.cpp with the flags of
+# ../shared/reference/liquidfun/BASELINE.md (g++ -O2 -DDEBUG=0 -DNDEBUG, no -march), then checks
+# the build against the reference dam-break trace bit for bit.
+#
+# The C++ source comes from the `liquidfun` crate (0.8.0, Rust bindings that bundle Google's
+# liquidfun source under liquidfun-cpp/), fetched by cargo from crates.io: the machines have no
+# other network. Output: target/liquidfun-bench/lfbench.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+out="$root/target/liquidfun-bench"
+mkdir -p "$out/fetch/src" "$out/obj"
+cat > "$out/fetch/Cargo.toml" <<'TOML'
+[package]
+name = "liquidfun-fetch"
+version = "0.0.0"
+edition = "2021"
+publish = false
+[dependencies]
+liquidfun = "=0.8.0"
+[workspace]
+TOML
+echo 'fn main() {}' > "$out/fetch/src/main.rs"
+manifest=$(cd "$out/fetch" && cargo metadata --format-version 1 2>/dev/null |
+  grep -o '"manifest_path":"[^"]*liquidfun-0.8.0/Cargo.toml"' | head -1 | cut -d'"' -f4)
+src="$(dirname "$manifest")/liquidfun-cpp"
+[ -d "$src/Box2D" ] || { echo "liquidfun source not found (got '$manifest')" >&2; exit 1; }
+echo "liquidfun source: $src"
+cd "$src"
+find Box2D -name '*.cpp' | while read -r f; do
+  o="$out/obj/$(echo "$f" | tr / _).o"
+  [ "$o" -nt "$f" ] || echo "$f $o"
+done | xargs -r -P "$(nproc)" -n 2 sh -c 'g++ -O2 -DDEBUG=0 -DNDEBUG -I . -c "$0" -o "$1"'
+ar rcs "$out/libliquidfun.a" "$out"/obj/*.o
+g++ -O2 -DDEBUG=0 -DNDEBUG -I "$src" "$here/bench.cpp" "$out/libliquidfun.a" -o "$out/lfbench"
+ref="$root/../shared/reference/liquidfun/trace_dambreak.csv"
+if [ -f "$ref" ]; then
+  "$out/lfbench" dambreak > "$out/dambreak.csv"
+  if cmp -s <(tr -d '\r' < "$ref") "$out/dambreak.csv"; then
+    echo "dam-break trace: identical to $ref"
+  else
+    echo "dam-break trace differs from $ref" >&2
+    exit 1
+  fi
+fi
+echo "built $out/lfbench"

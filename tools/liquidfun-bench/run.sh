@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The liquidfun tank with fluid_tank's arguments, pinned to one core like BASELINE.md:
+#   tools/liquidfun-bench/run.sh --side 20 --groups 2 --warmup 200 --steps 1000
+# prints fluid_tank's RESULT line (median ms per step over the timed steps).
+set -euo pipefail
+bin="$(cd "$(dirname "$0")/../.." && pwd)/target/liquidfun-bench/lfbench"
+side=20 groups=2 warmup=200 steps=2000
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --side) side=$2; shift ;;
+    --groups) groups=$2; shift ;;
+    --warmup) warmup=$2; shift ;;
+    --steps) steps=$2; shift ;;
+    --threads) shift ;; # liquidfun is single-threaded
+    *) echo "unknown argument $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+exec taskset -c 0 "$bin" tank "$side" "$groups" "$warmup" "$steps"
