@@ -87,9 +87,11 @@ pub(crate) struct Grid {
     /// `find_contacts_weighted`).
     pub(crate) weight_carry: Vec<f32>,
     /// True when `order` already holds every slot's `(key, slot)` for the current
-    /// positions, sorted within the ranges the parallel damping pass finishes (the first row,
-    /// then `strips::SPAN` rows from each odd strip of `strip_bounds`).
+    /// positions, sorted within the ranges the parallel damping pass finishes (its odd-strip
+    /// jobs, cut by `order_cut` from the strips of `strip_bounds`, the first from slot 0).
     pub(crate) order_ready: bool,
+    /// How the damping pass that left `order` cut its phases.
+    pub(crate) order_cut: crate::strips::Cut,
     /// Scratch of [`Grid::sort_ready`]: range starts after dropping destroyed particles, new
     /// particles' pairs, and the merge output.
     run_bounds: Vec<u32>,
@@ -162,11 +164,12 @@ impl Grid {
         let bounds = &mut self.run_bounds;
         bounds.clear();
         // The ranges of the odd-strip jobs (the first also holds strip 0).
-        let mut starts = self
-            .strip_bounds
-            .iter()
-            .skip(1 + crate::strips::SPAN)
-            .step_by(crate::strips::SPAN);
+        let (cut, sb) = (self.order_cut, &self.strip_bounds);
+        let strips = sb.len() - 1;
+        let mut starts = (1..)
+            .map(|k| cut.start(1, k))
+            .take_while(|&s| s < strips)
+            .map(|s| &sb[s]);
         if any_zombie {
             let mut next = starts.next().map_or(usize::MAX, |&b| b as usize);
             let mut kept = 0;

@@ -32,6 +32,7 @@ pub mod error;
 pub mod grid;
 pub mod group;
 mod introsort;
+mod lanes;
 pub mod math;
 pub mod rigid_coupling;
 pub mod scenes;

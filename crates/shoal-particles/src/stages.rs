@@ -7,16 +7,14 @@ use crate::coupling::{BodyContact, NearFixtures, NearPass};
 use crate::grid::{key_of_scaled, nearly_sorted_insertion, Contact, Grid};
 use crate::math::{b2_max, b2_min};
 use crate::storage::Particles;
-use crate::strips::{for_parity, Aux};
+use crate::strips::{for_parity, Aux, Cut};
 use glam::Vec2;
 use rayon::prelude::*;
 use shoal_rigid::Aabb;
 
 /// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
-/// (liquidfun) or strip-parallel. `interleave` runs a job's rows side by side (worth it when
-/// each contact's update depends on the previous one's, as in damping); the result is the
-/// same either way.
-fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], interleave: bool, f: F)
+/// (liquidfun) or strip-parallel.
+fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], f: F)
 where
     T: Send + Copy,
     F: Fn(&Contact, &mut T, &mut T) + Sync,
@@ -29,20 +27,29 @@ where
     ];
     let [u0, u1, u2] = &mut units;
     let none = |_: usize, _: &mut [T], _: Aux<'_, (), (), ()>| {};
-    contact_pass_then(grid, mode, data, (u0, u1, u2), interleave, f, none);
+    let cut = Cut::for_strips(grid.strip_count());
+    contact_pass_then(grid, mode, data, (u0, u1, u2), (cut, None), f, none);
 }
+
+/// Runs the contact lists of one parity job's strips side by side (the lists name disjoint
+/// particles, so the result is that of running them one after another): worth it when each
+/// contact's update depends on the previous one's, as in damping.
+type JobLists<'a, T> =
+    dyn Fn([&[Contact]; crate::strips::MAX_STREAMS], usize, &mut [T]) + Sync + 'a;
 
 /// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
 /// touches it any more (in the parallel mode while its rows are still in cache, in the same
 /// parallel pass; `aux` holds more per-particle arrays as long as `data`, cut like it).
 /// `finish` must treat particles independently, and is called on contiguous slot ranges: all
 /// of them at once in liquidfun's order, the rows of each odd-strip job in the parallel mode.
+/// The parallel mode cuts its phases by `cut`; `side_by_side`, if given, runs a job's lists
+/// instead of `f` one list at a time.
 fn contact_pass_then<T, A, B, C, F, G>(
     grid: &Grid,
     mode: SolverMode,
     data: &mut [T],
     (a, b, c): Aux<'_, A, B, C>,
-    interleave: bool,
+    (cut, side_by_side): (Cut, Option<&JobLists<'_, T>>),
     f: F,
     finish: G,
 ) where
@@ -63,44 +70,40 @@ fn contact_pass_then<T, A, B, C, F, G>(
         }
         SolverMode::Parallel => {
             let lists = &grid.strip_contacts;
-            let job = |s: usize, offset: usize, piece: &mut [T]| {
+            let job = |(s, e): (usize, usize), offset: usize, piece: &mut [T]| {
                 let list = |j: usize| {
                     let t = s + 2 * j;
-                    if t < strips {
+                    if t < e {
                         &lists[t][..]
                     } else {
                         &[][..]
                     }
                 };
-                if interleave {
-                    for j in (0..crate::strips::STREAMS).step_by(4) {
-                        let lists = [list(j), list(j + 1), list(j + 2), list(j + 3)];
-                        run_four(lists, offset, piece, &f);
-                    }
+                if let Some(run) = side_by_side {
+                    run(std::array::from_fn(list), offset, piece);
                 } else {
-                    for j in 0..crate::strips::STREAMS {
+                    for j in 0..crate::strips::MAX_STREAMS {
                         run_list(list(j), offset, piece, &f);
                     }
                 }
             };
             let bounds = &grid.strip_bounds;
-            let even = |s: usize, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| {
-                job(s, offset, piece)
-            };
-            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, 0, &even);
-            // A job of odd rows `s, s + 2, ..` holds rows `s .. s + SPAN`: the even ones were
+            let even =
+                |se, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| job(se, offset, piece);
+            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (0, cut), &even);
+            // A job of odd rows `s, s + 2, ..` holds rows `s .. s + span`: the even ones were
             // done in the first phase and their last contacts (from the row below) are in
             // this job, so all of them are final when it ends. The first job also holds row
             // 0, final since the first phase.
-            let odd = |s: usize, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
-                job(s, offset, piece);
+            let odd = |se, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
+                job(se, offset, piece);
                 finish(offset, piece, aux);
             };
             if strips < 2 {
                 finish(0, data, (a, b, c));
                 return;
             }
-            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, 1, &odd);
+            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (1, cut), &odd);
         }
     }
 }
@@ -229,7 +232,7 @@ pub(crate) fn compute_weight(
     for bc in bcs {
         parts.weight[bc.particle as usize] += bc.weight;
     }
-    contact_pass(grid, mode, &mut parts.weight, false, |c, wa, wb| {
+    contact_pass(grid, mode, &mut parts.weight, |c, wa, wb| {
         *wa += c.weight;
         *wb += c.weight;
     });
@@ -328,7 +331,7 @@ pub(crate) fn solve_pressure(
         bodies[bc.body as usize].apply_linear_impulse(f, p);
     }
     let h = &parts.pressure;
-    contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
+    contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
         let f = vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
         *va -= f;
         *vb += f;
@@ -450,6 +453,8 @@ pub(crate) struct EndOfStep<'a> {
     /// range `finish` handles; `order_ready` is left true if all of them are.
     pub order: &'a mut [(u64, u32)],
     pub order_ready: &'a mut bool,
+    /// How the phases are cut into jobs (`strips::Cut::for_strips`).
+    pub cut: Cut,
 }
 
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
@@ -484,29 +489,31 @@ pub(crate) fn solve_damping(
         }
     }
     match mode {
-        SolverMode::LiquidfunOrder => {
-            contact_pass(grid, mode, &mut parts.vel, false, |c, va, vb| {
-                let vn = (*vb - *va).dot(c.normal);
-                if vn < 0.0 {
-                    let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
-                    let f = damping * vn * c.normal;
-                    *va += f;
-                    *vb -= f;
-                }
-            })
-        }
+        SolverMode::LiquidfunOrder => contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+            let vn = (*vb - *va).dot(c.normal);
+            if vn < 0.0 {
+                let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
+                let f = damping * vn * c.normal;
+                *va += f;
+                *vb -= f;
+            }
+        }),
         // Same arithmetic without the unpredictable branch: a separating pair gets f = 0
         // (which can only turn a -0.0 velocity component into +0.0).
         // The velocity limit runs in the same pass, on rows no contact touches any more.
         SolverMode::Parallel => {
             let cv2 = k.critical_velocity_sq;
             let damp = |c: &Contact, va: &mut Vec2, vb: &mut Vec2| {
-                let vn = (*vb - *va).dot(c.normal);
-                let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
-                let s = if vn < 0.0 { damping * vn } else { 0.0 };
-                let f = s * c.normal;
-                *va += f;
-                *vb -= f;
+                crate::lanes::damp_pair(c, va, vb, lin, quad)
+            };
+            // A job's eight lists in SIMD lanes, then what is left of them four at a time.
+            let side_by_side = |lists: [&[Contact]; crate::strips::MAX_STREAMS],
+                                offset: usize,
+                                vel: &mut [Vec2]| {
+                let rest = |l: [&[Contact]; 4], offset: usize, vel: &mut [Vec2]| {
+                    run_four(l, offset, vel, &damp)
+                };
+                crate::lanes::damp_lists(lists, offset, vel, lin, quad, rest);
             };
             // Then the swept box of `SolveCollision`, the position update of every particle
             // `SolveCollision` cannot touch (outside every fixture's search box), and for the
@@ -561,7 +568,9 @@ pub(crate) fn solve_damping(
                 *s = (s.0.min(lo), s.1.max(hi));
             };
             let (vel, pos, force) = (&mut parts.vel, &mut parts.pos, &mut parts.force);
-            contact_pass_then(grid, mode, vel, (pos, force, end.order), true, damp, finish);
+            let aux = (&mut pos[..], &mut force[..], &mut end.order[..]);
+            let lanes = Some(&side_by_side as &JobLists<'_, Vec2>);
+            contact_pass_then(grid, mode, vel, aux, (end.cut, lanes), damp, finish);
             if any_force.into_inner() {
                 parts.has_force = true;
             }

@@ -4,20 +4,59 @@
 //! touches only particles of strips `s` and `s + 1` (neighbours are in the same or the next
 //! row). So strips of one parity touch disjoint particles and can run in any order or at the
 //! same time: the outcome is that of the sequential order "even strips, then odd strips",
-//! whatever the thread count. A job takes [`STREAMS`] strips of the same parity, `s`, `s + 2`,
-//! ..., so one thread has that many independent Gauss–Seidel chains to overlap.
+//! whatever the thread count. A job takes four or eight strips of the same parity, `s`,
+//! `s + 2`, ..., so one thread has that many independent Gauss–Seidel chains to overlap (the
+//! damping runs eight of them in SIMD lanes, `lanes`). Which strips share a job changes no
+//! result.
 
-/// Strips of one parity handled by one job.
-pub(crate) const STREAMS: usize = 4;
-/// Strips spanned by one job of [`for_parity`].
-pub(crate) const SPAN: usize = 2 * STREAMS;
+/// Most strips of one parity handled by one job.
+pub(crate) const MAX_STREAMS: usize = crate::lanes::LANES;
+
+/// How [`for_parity`] cuts a phase into jobs: `wide` jobs of `MAX_STREAMS` strips of the
+/// phase's parity (spanning `2 · MAX_STREAMS` strips), then jobs of half as many.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Cut {
+    pub wide: usize,
+}
+
+impl Cut {
+    /// The cut for `strips` strips on the current pool: wide jobs (eight chains each, in SIMD
+    /// lanes for the damping) where that still leaves two narrow jobs per thread at the end of
+    /// a phase, so that the threads end it together; all wide on one thread.
+    pub fn for_strips(strips: usize) -> Cut {
+        let threads = rayon::current_num_threads();
+        let wide = if threads == 1 {
+            strips.div_ceil(2 * MAX_STREAMS)
+        } else {
+            strips.saturating_sub(2 * threads * MAX_STREAMS) / (2 * MAX_STREAMS)
+        };
+        Cut { wide }
+    }
+
+    /// First strip of job `k` of the phase of `parity`.
+    pub fn start(self, parity: usize, k: usize) -> usize {
+        let wide = k.min(self.wide);
+        parity + 2 * MAX_STREAMS * wide + MAX_STREAMS * (k - wide)
+    }
+
+    /// Jobs of the phase of `parity` over `strips` strips.
+    fn jobs(self, parity: usize, strips: usize) -> usize {
+        let wide_end = self.start(parity, self.wide);
+        if strips <= wide_end {
+            (strips - parity.min(strips)).div_ceil(2 * MAX_STREAMS)
+        } else {
+            self.wide + (strips - wide_end).div_ceil(MAX_STREAMS)
+        }
+    }
+}
 
 /// More per-particle arrays cut like the main one by [`for_parity`] (each as long as it).
 pub(crate) type Aux<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
 
-/// Calls `f(s, first_slot, slots, aux)` for `s = parity, parity + SPAN, ...`, where `slots` is
-/// the sub-slice of `data` for slots `[bounds[s], bounds[min(s + SPAN, S)])` and `aux` the same
-/// slots of each array of `aux`; `f` handles strips `s, s + 2, ..., s + SPAN - 2`. The first
+/// Calls `f((s, e), first_slot, slots, aux)` for the jobs `s .. e` of `cut` (`s` of the phase's
+/// parity), where `slots` is the sub-slice of `data` for slots `[bounds[s], bounds[min(e, S)])`
+/// and `aux` the same slots of each array of `aux`; `f` handles strips `s, s + 2, ..` below
+/// `e`. The first
 /// job's slots start at 0: for parity 1 they also hold strip 0, which no odd-strip contact
 /// touches (so a job that finishes its particles after its contacts can finish strip 0 too,
 /// instead of a serial pass after the phase).
@@ -25,21 +64,21 @@ pub(crate) fn for_parity<T, A, B, C, F>(
     data: &mut [T],
     aux: Aux<'_, A, B, C>,
     bounds: &[u32],
-    parity: usize,
+    (parity, cut): (usize, Cut),
     f: &F,
 ) where
     T: Send,
     A: Send,
     B: Send,
     C: Send,
-    F: Fn(usize, usize, &mut [T], Aux<'_, A, B, C>) + Sync,
+    F: Fn((usize, usize), usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
     let strips = bounds.len() - 1;
     if parity >= strips {
         return;
     }
-    let jobs = (strips - parity).div_ceil(SPAN);
-    run(data, aux, 0, bounds, parity, (0, jobs), f);
+    let jobs = cut.jobs(parity, strips);
+    run(data, aux, 0, bounds, (parity, cut), (0, jobs), f);
 }
 
 fn run<T, A, B, C, F>(
@@ -47,7 +86,7 @@ fn run<T, A, B, C, F>(
     (a, b, c): Aux<'_, A, B, C>,
     offset: usize,
     bounds: &[u32],
-    parity: usize,
+    (parity, cut): (usize, Cut),
     (k0, k1): (usize, usize),
     f: &F,
 ) where
@@ -55,30 +94,40 @@ fn run<T, A, B, C, F>(
     A: Send,
     B: Send,
     C: Send,
-    F: Fn(usize, usize, &mut [T], Aux<'_, A, B, C>) + Sync,
+    F: Fn((usize, usize), usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
     let strips = bounds.len() - 1;
     if k1 - k0 == 1 {
-        let s = parity + SPAN * k0;
+        let (s, e) = (cut.start(parity, k0), cut.start(parity, k0 + 1).min(strips));
         let lo = if k0 == 0 {
             0
         } else {
             bounds[s] as usize - offset
         };
-        let hi = bounds[(s + SPAN).min(strips)] as usize - offset;
+        let hi = bounds[e] as usize - offset;
         let aux = (&mut a[lo..hi], &mut b[lo..hi], &mut c[lo..hi]);
-        f(s, lo + offset, &mut data[lo..hi], aux);
+        f((s, e), lo + offset, &mut data[lo..hi], aux);
         return;
     }
     let km = (k0 + k1) / 2;
-    let cut = bounds[parity + SPAN * km] as usize;
-    let (left, right) = data.split_at_mut(cut - offset);
-    let (a0, a1) = a.split_at_mut(cut - offset);
-    let (b0, b1) = b.split_at_mut(cut - offset);
-    let (c0, c1) = c.split_at_mut(cut - offset);
+    let mid = bounds[cut.start(parity, km)] as usize;
+    let (left, right) = data.split_at_mut(mid - offset);
+    let (a0, a1) = a.split_at_mut(mid - offset);
+    let (b0, b1) = b.split_at_mut(mid - offset);
+    let (c0, c1) = c.split_at_mut(mid - offset);
     rayon::join(
-        || run(left, (a0, b0, c0), offset, bounds, parity, (k0, km), f),
-        || run(right, (a1, b1, c1), cut, bounds, parity, (km, k1), f),
+        || {
+            run(
+                left,
+                (a0, b0, c0),
+                offset,
+                bounds,
+                (parity, cut),
+                (k0, km),
+                f,
+            )
+        },
+        || run(right, (a1, b1, c1), mid, bounds, (parity, cut), (km, k1), f),
     );
 }
 
@@ -244,8 +293,8 @@ mod tests {
                 &mut data,
                 (&mut aux, &mut aux2, &mut aux3),
                 &bounds,
-                parity,
-                &|s, lo, piece: &mut [u8], (a, b, c): Aux<'_, u16, u32, u64>| {
+                (parity, Cut { wide: 0 }),
+                &|(s, _), lo, piece: &mut [u8], (a, b, c): Aux<'_, u16, u32, u64>| {
                     assert_eq!(a.len(), piece.len());
                     assert_eq!(b.len(), piece.len());
                     assert_eq!(c.len(), piece.len());

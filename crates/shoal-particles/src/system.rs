@@ -448,12 +448,14 @@ impl ParticleSystem {
             let first = iteration == 0;
             let mut order = std::mem::take(&mut self.grid.order);
             let mut order_ready = false;
+            let cut = crate::strips::Cut::for_strips(self.grid.strip_count());
             let end = stages::EndOfStep {
                 near: &self.near,
                 fixtures,
                 first_iteration: first,
                 order: &mut order,
                 order_ready: &mut order_ready,
+                cut,
             };
             let swept = stages::solve_damping(
                 &mut self.parts,
@@ -466,6 +468,7 @@ impl ParticleSystem {
             );
             self.grid.order = order;
             self.grid.order_ready = order_ready;
+            self.grid.order_cut = cut;
             let t_damping = clock.lap();
             if let Some(query) = swept {
                 self.bounds_hint = Some(query.expanded(k.diameter));
