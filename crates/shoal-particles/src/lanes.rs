@@ -173,3 +173,92 @@ mod sse {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (xorshift), so the test needs no crate.
+    struct Xs(u64);
+    impl Xs {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        fn unit(&mut self) -> f32 {
+            (self.next() >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    /// Lists over disjoint slot ranges, shaped like a strip's: runs of contacts sharing `a`
+    /// (ascending), each with `b > a` inside the list's range, some runs long, some empty.
+    fn lists(rng: &mut Xs, per_list: usize) -> Vec<Vec<Contact>> {
+        (0..LANES)
+            .map(|l| {
+                let (lo, hi) = (3 + l * per_list, 3 + (l + 1) * per_list);
+                let mut list = Vec::new();
+                for a in lo..hi - 1 {
+                    let run = (rng.next() % 9) as usize;
+                    for _ in 0..run {
+                        let b = a + 1 + (rng.next() as usize) % (hi - a - 1);
+                        let angle = 6.283 * rng.unit();
+                        list.push(Contact {
+                            a: a as u32,
+                            b: b as u32,
+                            weight: rng.unit(),
+                            normal: Vec2::new(angle.cos(), angle.sin()),
+                        });
+                    }
+                }
+                list
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lanes_give_the_scalar_result_bit_for_bit() {
+        let mut rng = Xs(0x9e37_79b9_7f4a_7c15);
+        for round in 0..20 {
+            let per_list = 5 + round * 3;
+            let ls = lists(&mut rng, per_list);
+            let n = 3 + LANES * per_list + 2;
+            let vel: Vec<Vec2> = (0..n)
+                .map(|_| Vec2::new(4.0 * rng.unit() - 2.0, 4.0 * rng.unit() - 2.0))
+                .collect();
+            let (lin, quad) = (0.5 * rng.unit(), 2.0 * rng.unit());
+            // Scalar reference: each list in order, one after another.
+            let mut want = vel.clone();
+            for l in &ls {
+                for c in l {
+                    let (a, b) = (c.a as usize, c.b as usize);
+                    let (mut va, mut vb) = (want[a], want[b]);
+                    damp_pair(c, &mut va, &mut vb, lin, quad);
+                    want[a] = va;
+                    want[b] = vb;
+                }
+            }
+            // The job's slots start at 3 (the offset the kernel subtracts).
+            let offset = 3;
+            let mut got = vel[offset..].to_vec();
+            let refs: [&[Contact]; LANES] = std::array::from_fn(|k| &ls[k][..]);
+            damp_lists(refs, offset, &mut got, lin, quad, |rest, off, v| {
+                for l in rest {
+                    for c in l {
+                        let (a, b) = (c.a as usize - off, c.b as usize - off);
+                        let (mut va, mut vb) = (v[a], v[b]);
+                        damp_pair(c, &mut va, &mut vb, lin, quad);
+                        v[a] = va;
+                        v[b] = vb;
+                    }
+                }
+            });
+            let bits = |v: &[Vec2]| -> Vec<(u32, u32)> {
+                v.iter().map(|p| (p.x.to_bits(), p.y.to_bits())).collect()
+            };
+            assert_eq!(bits(&got), bits(&want[offset..]), "round {round}");
+            assert_ne!(bits(&got), bits(&vel[offset..]), "nothing was damped");
+        }
+    }
+}

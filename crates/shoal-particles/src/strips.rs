@@ -309,6 +309,30 @@ mod tests {
     }
 
     #[test]
+    fn cuts_cover_every_strip_of_a_parity_once() {
+        for strips in [1, 2, 7, 16, 17, 33, 80, 81, 160] {
+            for wide in [0, 1, 3, 100] {
+                let cut = Cut { wide };
+                for parity in 0..2.min(strips) {
+                    let jobs = cut.jobs(parity, strips);
+                    let starts: Vec<usize> = (0..=jobs).map(|k| cut.start(parity, k)).collect();
+                    assert_eq!(starts[0], parity);
+                    assert!(
+                        starts[jobs - 1] < strips,
+                        "{strips} {wide}: a job starts past the end"
+                    );
+                    assert!(starts[jobs] >= strips, "{strips} {wide}: strips left over");
+                    for w in starts.windows(2) {
+                        let len = w[1] - w[0];
+                        assert!(len == MAX_STREAMS || len == 2 * MAX_STREAMS);
+                        assert_eq!(w[0] % 2, parity, "a job starts on the other parity");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn carried_strips_are_the_first_of_each_later_chunk() {
         let bounds = [0u32, 3, 5, 9, 10, 14, 15, 17, 18, 20, 22];
         let (mut data, mut aux) = (vec![0u8; 22], vec![0u16; 22]);
