@@ -203,7 +203,7 @@ mod tests {
                     let run = (rng.next() % 9) as usize;
                     for _ in 0..run {
                         let b = a + 1 + (rng.next() as usize) % (hi - a - 1);
-                        let angle = 6.283 * rng.unit();
+                        let angle = std::f32::consts::TAU * rng.unit();
                         list.push(Contact {
                             a: a as u32,
                             b: b as u32,
