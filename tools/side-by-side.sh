@@ -7,7 +7,9 @@
 #   tools/side-by-side.sh 10 "--side 20 --groups 2 --warmup 200 --steps 1000 --threads 2" \
 #       tools/liquidfun-bench/run.sh target/release/examples/fluid_tank /tmp/fluid_tank_old
 #
-# A build is any program that takes fluid_tank's arguments and prints its RESULT line.
+# A build is any program that takes fluid_tank's arguments and prints its RESULT line. With
+# PIN=C every build runs under `taskset -c C` (for one-thread runs: liquidfun's run.sh pins
+# itself to core 0, as BASELINE.md did).
 set -euo pipefail
 rounds=$1
 args=$2
@@ -17,7 +19,9 @@ trap 'rm -f "$out"' EXIT
 for r in $(seq "$rounds"); do
   for b in "$@"; do
     # shellcheck disable=SC2086 # ARGS is a list of arguments
-    ms=$("$b" $args 2>/dev/null | sed -n 's/.*ms_per_step=\([0-9.]*\).*/\1/p')
+    pin=()
+    [ -n "${PIN:-}" ] && pin=(taskset -c "$PIN")
+    ms=$("${pin[@]}" "$b" $args 2>/dev/null | sed -n 's/.*ms_per_step=\([0-9.]*\).*/\1/p')
     echo "$r $b $ms" >> "$out"
   done
 done
