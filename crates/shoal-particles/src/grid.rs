@@ -204,7 +204,29 @@ impl Grid {
 
     /// Cuts the sorted slots into strips, one per non-empty row.
     pub fn build_strips(&mut self) {
-        build_strips(&self.keys, &mut self.strip_bounds, &mut self.strip_contacts);
+        let (keys, bounds) = (&self.keys, &mut self.strip_bounds);
+        bounds.clear();
+        let n = keys.len();
+        let mut start = 0usize;
+        while start < n {
+            bounds.push(start as u32);
+            let next_row = key_row(keys[start]) + 1;
+            let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
+            // Galloping from the row's start: a row is a few hundred slots, and a search over
+            // all the keys left would miss the cache at every probe.
+            let mut step = 64;
+            while start + step < n && keys[start + step] < next_key {
+                start += step;
+                step *= 2;
+            }
+            let end = (start + step + 1).min(n);
+            start += keys[start..end].partition_point(|&k| k < next_key);
+        }
+        bounds.push(n as u32);
+        let strips = bounds.len() - 1;
+        if self.strip_contacts.len() < strips {
+            self.strip_contacts.resize_with(strips, Vec::new);
+        }
     }
 
     pub fn strip_count(&self) -> usize {
@@ -228,32 +250,6 @@ impl Grid {
     /// binary-searched, so tall boxes cost O(rows · log N) instead of liquidfun's O(N).
     pub fn for_each_in_box(&self, lower: Vec2, upper: Vec2, inv_d: f32, f: impl FnMut(usize)) {
         keys_in_box(&self.keys, lower, upper, inv_d, f);
-    }
-}
-
-/// [`Grid::build_strips`] on the grid's fields (so it can run beside other work).
-pub(crate) fn build_strips(keys: &[u64], bounds: &mut Vec<u32>, lists: &mut Vec<Vec<Contact>>) {
-    bounds.clear();
-    let n = keys.len();
-    let mut start = 0usize;
-    while start < n {
-        bounds.push(start as u32);
-        let next_row = key_row(keys[start]) + 1;
-        let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
-        // Galloping from the row's start: a row is a few hundred slots, and a search over
-        // all the keys left would miss the cache at every probe.
-        let mut step = 64;
-        while start + step < n && keys[start + step] < next_key {
-            start += step;
-            step *= 2;
-        }
-        let end = (start + step + 1).min(n);
-        start += keys[start..end].partition_point(|&k| k < next_key);
-    }
-    bounds.push(n as u32);
-    let strips = bounds.len() - 1;
-    if lists.len() < strips {
-        lists.resize_with(strips, Vec::new);
     }
 }
 
@@ -326,15 +322,14 @@ const SORT_CHUNK: usize = 4096;
 /// [`nearly_sorted_insertion`] on fixed-size chunks in parallel, then
 /// [`join_sorted_chunks`].
 fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
-    const CHUNK: usize = SORT_CHUNK;
-    if v.len() <= 2 * CHUNK {
+    if v.len() <= 2 * SORT_CHUNK {
         return nearly_sorted_insertion(v);
     }
     let chunks_ok = v
-        .par_chunks_mut(CHUNK)
+        .par_chunks_mut(SORT_CHUNK)
         .map(nearly_sorted_insertion)
         .reduce(|| true, |a, b| a && b);
-    chunks_ok && join_sorted_chunks(v, CHUNK)
+    chunks_ok && join_sorted_chunks(v, SORT_CHUNK)
 }
 
 /// Sorts `v`, whose consecutive `chunk`-long pieces are each sorted, by insertion from each
@@ -342,23 +337,10 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
 /// as one of its pairs is already in place (the prefix before it is sorted, so the rest of the
 /// piece is too). Gives up like [`nearly_sorted_insertion`].
 fn join_sorted_chunks(v: &mut [(u64, u32)], chunk: usize) -> bool {
-    join_sorted_runs(v, (chunk..v.len()).step_by(chunk).map(|b| b as u32))
-}
-
-/// [`join_sorted_chunks`] for sorted pieces ending at `boundaries` (ascending; the last
-/// piece ends at `v.len()`).
-fn join_sorted_runs<B: std::borrow::Borrow<u32>>(
-    v: &mut [(u64, u32)],
-    boundaries: impl Iterator<Item = B>,
-) -> bool {
     let mut budget = 4 * v.len() + 64;
     let mut sorted_to = 0;
-    for boundary in boundaries {
-        let boundary = *boundary.borrow() as usize;
-        if boundary >= v.len() {
-            break;
-        }
-        let mut i = sorted_to.max(boundary).max(1);
+    for boundary in (chunk..v.len()).step_by(chunk) {
+        let mut i = sorted_to.max(boundary);
         while i < v.len() && v[i - 1] > v[i] {
             if !insert_back(v, i, &mut budget) {
                 return false;
@@ -425,16 +407,15 @@ fn merge_into(v: &mut Vec<(u64, u32)>, extra: &[(u64, u32)], scratch: &mut Vec<(
 /// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
 /// chunks of it, in parallel; false if some chunk gave up.
 fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
-    const CHUNK: usize = SORT_CHUNK;
     order
-        .par_chunks_mut(CHUNK)
-        .zip(pos.par_chunks(CHUNK))
+        .par_chunks_mut(SORT_CHUNK)
+        .zip(pos.par_chunks(SORT_CHUNK))
         .enumerate()
         .map(|(c, (o, p))| {
             for (j, (slot, q)) in o.iter_mut().zip(p).enumerate() {
                 *slot = (
                     key_of_scaled(inv_d * q.x, inv_d * q.y),
-                    (c * CHUNK + j) as u32,
+                    (c * SORT_CHUNK + j) as u32,
                 );
             }
             nearly_sorted_insertion(o)

@@ -217,6 +217,23 @@ mod tests {
             .collect()
     }
 
+    /// `damp_pair` over each list in order, one list after another (slots from `offset`).
+    fn in_order<L: AsRef<[Contact]>>(
+        lists: &[L],
+        offset: usize,
+        v: &mut [Vec2],
+        lin: f32,
+        quad: f32,
+    ) {
+        for c in lists.iter().flat_map(|l| l.as_ref()) {
+            let (a, b) = (c.a as usize - offset, c.b as usize - offset);
+            let (mut va, mut vb) = (v[a], v[b]);
+            damp_pair(c, &mut va, &mut vb, lin, quad);
+            v[a] = va;
+            v[b] = vb;
+        }
+    }
+
     #[test]
     fn lanes_give_the_scalar_result_bit_for_bit() {
         let mut rng = Xs(0x9e37_79b9_7f4a_7c15);
@@ -230,29 +247,13 @@ mod tests {
             let (lin, quad) = (0.5 * rng.unit(), 2.0 * rng.unit());
             // Scalar reference: each list in order, one after another.
             let mut want = vel.clone();
-            for l in &ls {
-                for c in l {
-                    let (a, b) = (c.a as usize, c.b as usize);
-                    let (mut va, mut vb) = (want[a], want[b]);
-                    damp_pair(c, &mut va, &mut vb, lin, quad);
-                    want[a] = va;
-                    want[b] = vb;
-                }
-            }
+            in_order(&ls, 0, &mut want, lin, quad);
             // The job's slots start at 3 (the offset the kernel subtracts).
             let offset = 3;
             let mut got = vel[offset..].to_vec();
             let refs: [&[Contact]; LANES] = std::array::from_fn(|k| &ls[k][..]);
             damp_lists(refs, offset, &mut got, lin, quad, |rest, off, v| {
-                for l in rest {
-                    for c in l {
-                        let (a, b) = (c.a as usize - off, c.b as usize - off);
-                        let (mut va, mut vb) = (v[a], v[b]);
-                        damp_pair(c, &mut va, &mut vb, lin, quad);
-                        v[a] = va;
-                        v[b] = vb;
-                    }
-                }
+                in_order(&rest, off, v, lin, quad)
             });
             let bits = |v: &[Vec2]| -> Vec<(u32, u32)> {
                 v.iter().map(|p| (p.x.to_bits(), p.y.to_bits())).collect()

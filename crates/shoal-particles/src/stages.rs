@@ -12,100 +12,65 @@ use glam::Vec2;
 use rayon::prelude::*;
 use shoal_rigid::Aabb;
 
-/// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact: in list order
-/// (liquidfun) or strip-parallel.
-fn contact_pass<T, F>(grid: &Grid, mode: SolverMode, data: &mut [T], f: F)
-where
-    T: Send + Copy,
-    F: Fn(&Contact, &mut T, &mut T) + Sync,
-{
-    // Unit entries: no other array (a `Vec<()>` never allocates).
-    let mut units = [
-        vec![(); data.len()],
-        vec![(); data.len()],
-        vec![(); data.len()],
-    ];
-    let [u0, u1, u2] = &mut units;
-    let none = |_: usize, _: &mut [T], _: Aux<'_, (), (), ()>| {};
-    let cut = Cut::for_strips(grid.strip_count());
-    contact_pass_then(grid, mode, data, (u0, u1, u2), (cut, None), f, none);
+/// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact in liquidfun's
+/// list order (the parallel mode's passes are `solve_pressure_chunked`, the weighted search
+/// and [`parity_pass_then`]).
+fn contact_pass<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(grid: &Grid, data: &mut [T], f: F) {
+    for list in &grid.strip_contacts[..grid.strip_count()] {
+        run_list(list, 0, data, &f);
+    }
 }
 
-/// Runs the contact lists of one parity job's strips side by side (the lists name disjoint
-/// particles, so the result is that of running them one after another): worth it when each
-/// contact's update depends on the previous one's, as in damping.
-type JobLists<'a, T> =
-    dyn Fn([&[Contact]; crate::strips::MAX_STREAMS], usize, &mut [T]) + Sync + 'a;
-
-/// [`contact_pass`], then `finish(first_slot, data, aux)` on every particle once no contact
-/// touches it any more (in the parallel mode while its rows are still in cache, in the same
-/// parallel pass; `aux` holds more per-particle arrays as long as `data`, cut like it).
-/// `finish` must treat particles independently, and is called on contiguous slot ranges: all
-/// of them at once in liquidfun's order, the rows of each odd-strip job in the parallel mode.
-/// The parallel mode cuts its phases by `cut`; `side_by_side`, if given, runs a job's lists
-/// instead of `f` one list at a time.
-fn contact_pass_then<T, A, B, C, F, G>(
+/// The parallel mode's contact pass: `run(lists, first_slot, slots)` runs the contact lists
+/// of one parity job's strips (over disjoint particles; `slots` holds them all) in strip
+/// parity phases cut by `cut`, then `finish(first_slot, data, aux)` runs on every particle
+/// once no contact touches it any more, while its rows are still in cache (`aux` holds more
+/// per-particle arrays as long as `data`, cut like it). `finish` must treat particles
+/// independently; it is called on the slots of each odd-strip job.
+fn parity_pass_then<T, A, B, C, R, G>(
     grid: &Grid,
-    mode: SolverMode,
     data: &mut [T],
     (a, b, c): Aux<'_, A, B, C>,
-    (cut, side_by_side): (Cut, Option<&JobLists<'_, T>>),
-    f: F,
+    cut: Cut,
+    run: R,
     finish: G,
 ) where
-    T: Send + Copy,
+    T: Send,
     A: Send,
     B: Send,
     C: Send,
-    F: Fn(&Contact, &mut T, &mut T) + Sync,
+    R: Fn([&[Contact]; crate::strips::MAX_STREAMS], usize, &mut [T]) + Sync,
     G: Fn(usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
     let strips = grid.strip_count();
-    match mode {
-        SolverMode::LiquidfunOrder => {
-            for list in &grid.strip_contacts[..strips] {
-                run_list(list, 0, data, &f);
+    let lists = &grid.strip_contacts;
+    let job = |(s, e): (usize, usize), offset: usize, piece: &mut [T]| {
+        let list = |j: usize| {
+            let t = s + 2 * j;
+            if t < e {
+                &lists[t][..]
+            } else {
+                &[][..]
             }
-            finish(0, data, (a, b, c));
-        }
-        SolverMode::Parallel => {
-            let lists = &grid.strip_contacts;
-            let job = |(s, e): (usize, usize), offset: usize, piece: &mut [T]| {
-                let list = |j: usize| {
-                    let t = s + 2 * j;
-                    if t < e {
-                        &lists[t][..]
-                    } else {
-                        &[][..]
-                    }
-                };
-                if let Some(run) = side_by_side {
-                    run(std::array::from_fn(list), offset, piece);
-                } else {
-                    for j in 0..crate::strips::MAX_STREAMS {
-                        run_list(list(j), offset, piece, &f);
-                    }
-                }
-            };
-            let bounds = &grid.strip_bounds;
-            let even =
-                |se, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| job(se, offset, piece);
-            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (0, cut), &even);
-            // A job of odd rows `s, s + 2, ..` holds rows `s .. s + span`: the even ones were
-            // done in the first phase and their last contacts (from the row below) are in
-            // this job, so all of them are final when it ends. The first job also holds row
-            // 0, final since the first phase.
-            let odd = |se, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
-                job(se, offset, piece);
-                finish(offset, piece, aux);
-            };
-            if strips < 2 {
-                finish(0, data, (a, b, c));
-                return;
-            }
-            for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (1, cut), &odd);
-        }
+        };
+        run(std::array::from_fn(list), offset, piece);
+    };
+    let bounds = &grid.strip_bounds;
+    let even = |se, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| job(se, offset, piece);
+    for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (0, cut), &even);
+    // A job of odd rows `s, s + 2, ..` holds rows `s .. e`: the even ones were done in the
+    // first phase and their last contacts (from the row below) are in this job, so all of
+    // them are final when it ends. The first job also holds row 0, final since the first
+    // phase.
+    let odd = |se, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
+        job(se, offset, piece);
+        finish(offset, piece, aux);
+    };
+    if strips < 2 {
+        finish(0, data, (a, b, c));
+        return;
     }
+    for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (1, cut), &odd);
 }
 
 /// One contact list in order. Contacts sharing `a` are consecutive and never have `b == a`, so
@@ -222,17 +187,12 @@ fn each_particle<A: Send, B: Sync>(
 }
 
 /// `ComputeWeight`: body-contact weights first, then both ends of every particle contact.
-pub(crate) fn compute_weight(
-    parts: &mut Particles,
-    grid: &Grid,
-    bcs: &[BodyContact],
-    mode: SolverMode,
-) {
+pub(crate) fn compute_weight(parts: &mut Particles, grid: &Grid, bcs: &[BodyContact]) {
     parts.weight.fill(0.0);
     for bc in bcs {
         parts.weight[bc.particle as usize] += bc.weight;
     }
-    contact_pass(grid, mode, &mut parts.weight, |c, wa, wb| {
+    contact_pass(grid, &mut parts.weight, |c, wa, wb| {
         *wa += c.weight;
         *wb += c.weight;
     });
@@ -331,7 +291,7 @@ pub(crate) fn solve_pressure(
         bodies[bc.body as usize].apply_linear_impulse(f, p);
     }
     let h = &parts.pressure;
-    contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+    contact_pass(grid, &mut parts.vel, |c, va, vb| {
         let f = vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
         *va -= f;
         *vb += f;
@@ -489,7 +449,7 @@ pub(crate) fn solve_damping(
         }
     }
     match mode {
-        SolverMode::LiquidfunOrder => contact_pass(grid, mode, &mut parts.vel, |c, va, vb| {
+        SolverMode::LiquidfunOrder => contact_pass(grid, &mut parts.vel, |c, va, vb| {
             let vn = (*vb - *va).dot(c.normal);
             if vn < 0.0 {
                 let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
@@ -507,9 +467,9 @@ pub(crate) fn solve_damping(
                 crate::lanes::damp_pair(c, va, vb, lin, quad)
             };
             // A job's eight lists in SIMD lanes, then what is left of them four at a time.
-            let side_by_side = |lists: [&[Contact]; crate::strips::MAX_STREAMS],
-                                offset: usize,
-                                vel: &mut [Vec2]| {
+            let run = |lists: [&[Contact]; crate::strips::MAX_STREAMS],
+                       offset: usize,
+                       vel: &mut [Vec2]| {
                 let rest = |l: [&[Contact]; 4], offset: usize, vel: &mut [Vec2]| {
                     run_four(l, offset, vel, &damp)
                 };
@@ -569,8 +529,7 @@ pub(crate) fn solve_damping(
             };
             let (vel, pos, force) = (&mut parts.vel, &mut parts.pos, &mut parts.force);
             let aux = (&mut pos[..], &mut force[..], &mut end.order[..]);
-            let lanes = Some(&side_by_side as &JobLists<'_, Vec2>);
-            contact_pass_then(grid, mode, vel, aux, (end.cut, lanes), damp, finish);
+            parity_pass_then(grid, vel, aux, end.cut, run, finish);
             if any_force.into_inner() {
                 parts.has_force = true;
             }

@@ -56,10 +56,9 @@ pub(crate) type Aux<'a, A, B, C> = (&'a mut [A], &'a mut [B], &'a mut [C]);
 /// Calls `f((s, e), first_slot, slots, aux)` for the jobs `s .. e` of `cut` (`s` of the phase's
 /// parity), where `slots` is the sub-slice of `data` for slots `[bounds[s], bounds[min(e, S)])`
 /// and `aux` the same slots of each array of `aux`; `f` handles strips `s, s + 2, ..` below
-/// `e`. The first
-/// job's slots start at 0: for parity 1 they also hold strip 0, which no odd-strip contact
-/// touches (so a job that finishes its particles after its contacts can finish strip 0 too,
-/// instead of a serial pass after the phase).
+/// `e`. The first job's slots start at 0: for parity 1 they also hold strip 0, which no
+/// odd-strip contact touches (so a job that finishes its particles after its contacts can
+/// finish strip 0 too, instead of a serial pass after the phase).
 pub(crate) fn for_parity<T, A, B, C, F>(
     data: &mut [T],
     aux: Aux<'_, A, B, C>,

@@ -362,7 +362,7 @@ impl ParticleSystem {
         let g = &mut self.grid;
         let fold = fold_force.filter(|_| parallel);
         self.parts.permute(&g.order, &mut g.keys, parallel, fold);
-        crate::grid::build_strips(&g.keys, &mut g.strip_bounds, &mut g.strip_contacts);
+        g.build_strips();
     }
 
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
@@ -404,9 +404,9 @@ impl ParticleSystem {
             };
             if parallel {
                 // Weights (and from them pressures) are summed as each row's contacts are
-                // found, while the body contacts are searched and the pending forces applied
-                // alongside; body weights come after.
-                // The pending forces were applied by the renumbering.
+                // found, while the body contacts are searched, gravity applied and the
+                // particles near fixtures marked alongside; body weights come after. The
+                // pending forces were applied by the renumbering.
                 debug_assert!(!parts.has_force);
                 let vel = &mut parts.vel;
                 let near = &mut self.near;
@@ -430,7 +430,7 @@ impl ParticleSystem {
             if parallel {
                 stages::add_body_weights(&mut self.parts, &self.body_contacts, &k);
             } else {
-                stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts, mode);
+                stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts);
                 stages::solve_force(&mut self.parts, &k, mode);
                 stages::solve_gravity(&mut self.parts, &k, mode);
             }
