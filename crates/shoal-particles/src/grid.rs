@@ -20,7 +20,9 @@ pub(crate) const BOTTOM_LEFT: u64 = (1 << 32) - 256;
 pub(crate) const BOTTOM_RIGHT: u64 = (1 << 32) + 256;
 
 /// A particle–particle contact. `a` precedes `b` in key order; `normal` points from `a` to `b`.
+/// `repr(C)`: the AVX-512 search writes whole records (`search/avx512.rs`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Contact {
     /// Slot of the first particle.
     pub a: u32,

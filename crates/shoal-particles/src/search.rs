@@ -7,6 +7,9 @@ use crate::math::inv_sqrt;
 use glam::Vec2;
 use rayon::prelude::*;
 
+#[cfg(target_arch = "x86_64")]
+mod avx512;
+
 impl Grid {
     /// liquidfun's `FindContacts` over every strip (in parallel if asked: each strip writes
     /// its own list, so the concatenated list is the same either way).
@@ -136,6 +139,9 @@ trait WeightSink {
     /// Adds `x[k]` to slot `b + k` (`bottom`: the candidates are in the next row); lanes
     /// that lie outside the sink are zero.
     fn add4(&mut self, bottom: bool, b: usize, x: [f32; 4]);
+    /// The weights that candidates (`bottom`: in the next row) are summed into, and the slot
+    /// of its first entry (candidates outside it are not summed).
+    fn slots(&mut self, bottom: bool) -> (&mut [f32], usize);
 }
 
 /// The plain search.
@@ -151,6 +157,10 @@ impl WeightSink for NoWeights {
     fn set(&mut self, _: usize, _: f32) {}
     #[inline(always)]
     fn add4(&mut self, _: bool, _: usize, _: [f32; 4]) {}
+    #[inline(always)]
+    fn slots(&mut self, _: bool) -> (&mut [f32], usize) {
+        (&mut [], 0)
+    }
 }
 
 /// A [`Grid::find_contacts_weighted`] job's weights (slots from `off`), and the carry into the
@@ -189,10 +199,15 @@ impl WeightSink for JobWeights<'_> {
     }
     #[inline(always)]
     fn add4(&mut self, bottom: bool, b: usize, x: [f32; 4]) {
+        let (slots, first) = self.slots(bottom);
+        add4_into(slots, b - first, x);
+    }
+    #[inline(always)]
+    fn slots(&mut self, bottom: bool) -> (&mut [f32], usize) {
         if bottom && self.bottom_in_carry {
-            add4_into(self.carry, b - self.end, x);
+            (&mut *self.carry, self.end)
         } else {
-            add4_into(self.w, b - self.off, x);
+            (&mut *self.w, self.off)
         }
     }
 }
@@ -355,9 +370,32 @@ mod simd4 {
 }
 
 /// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
-/// neighbours in the next row between one diameter left and right.
+/// neighbours in the next row between one diameter left and right. On AVX-512 CPUs this is
+/// `avx512::find_range`, which gives the same lists and weights bit for bit.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn find_range<S: WeightSink>(
+    keys: &[u64],
+    pos: &[Vec2],
+    start: usize,
+    end: usize,
+    inv_d: f32,
+    sq_d: f32,
+    out: &mut Vec<Contact>,
+    sink: &mut S,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if avx512::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX-512F.
+        unsafe { avx512::find_range(keys, pos, start, end, inv_d, sq_d, out, sink) };
+        return;
+    }
+    find_range_portable(keys, pos, start, end, inv_d, sq_d, out, sink);
+}
+
+/// [`find_range`] on SSE2 (the x86_64 baseline) or scalar code.
+#[allow(clippy::too_many_arguments)]
+fn find_range_portable<S: WeightSink>(
     keys: &[u64],
     pos: &[Vec2],
     start: usize,
