@@ -7,7 +7,9 @@
 //! worker busy taking the step's own parallel work (`rayon::yield_now`) until the step ends.
 //! Which thread runs a job does not change any result: the work is cut the same way.
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::any::Any;
+use std::cell::{Cell, UnsafeCell};
+use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicUsize, Ordering};
 
 /// Steps running now in this process.
 static STEPPING: AtomicUsize = AtomicUsize::new(0);
@@ -21,6 +23,14 @@ static KEPT_AWAKE: AtomicUsize = AtomicUsize::new(0);
 pub fn steps_with_awake_worker() -> usize {
     KEPT_AWAKE.load(Ordering::Relaxed)
 }
+
+/// Forks of steps so far whose second half the other thread of a two-thread pool took from
+/// `join`'s hand-off slot (a diagnostic, like [`steps_with_awake_worker`]).
+pub fn hand_offs_taken() -> usize {
+    HAND_OFFS.load(Ordering::Relaxed)
+}
+
+static HAND_OFFS: AtomicUsize = AtomicUsize::new(0);
 
 /// Pauses between two looks for work by the worker kept awake. Each look (`yield_now`) reads
 /// the other worker's job queue, which that worker writes at every fork and join; looking
@@ -53,18 +63,32 @@ impl Drop for Finish<'_> {
 pub(crate) fn with_awake_worker<R: Send>(step: impl FnOnce() -> R + Send) -> R {
     let _stepping = Stepping;
     let alone = STEPPING.fetch_add(1, Ordering::AcqRel) == 0;
-    if !alone || rayon::current_num_threads() < 2 {
+    let threads = rayon::current_num_threads();
+    if !alone || threads < 2 {
         return step();
     }
     KEPT_AWAKE.fetch_add(1, Ordering::Relaxed);
+    // On two threads the step's forks go through `join`'s hand-off slot, which both threads
+    // watch without sleeping (see `join`).
+    keep_awake(step, threads == 2)
+}
+
+/// [`with_awake_worker`] once it decided to keep a worker awake (`pair`: and to hand work off
+/// through `join`'s slot).
+fn keep_awake<R: Send>(step: impl FnOnce() -> R + Send, pair: bool) -> R {
     let done = AtomicBool::new(false);
     let (result, ()) = rayon::join(
         || {
             let _finish = Finish(&done);
+            let _pair = pair.then(Pair::start);
             step()
         },
         || {
+            let _pair = pair.then(Pair::start);
             while !done.load(Ordering::Acquire) {
+                if run_handed_off() {
+                    continue;
+                }
                 if rayon::yield_now() != Some(rayon::Yield::Executed) {
                     for _ in 0..PAUSES_BETWEEN_LOOKS {
                         std::hint::spin_loop();
@@ -74,4 +98,188 @@ pub(crate) fn with_awake_worker<R: Send>(step: impl FnOnce() -> R + Send) -> R {
         },
     );
     result
+}
+
+thread_local! {
+    /// Whether this thread is one of the two threads of a two-thread pool stepping together
+    /// (see `join`).
+    static PAIRED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Marks this thread as paired while alive.
+struct Pair;
+
+impl Pair {
+    fn start() -> Pair {
+        PAIRED.set(true);
+        Pair
+    }
+}
+
+impl Drop for Pair {
+    fn drop(&mut self) {
+        PAIRED.set(false);
+    }
+}
+
+/// A closure handed to the other thread: published in `SLOT`, taken by one thread (or taken
+/// back), `done` once run. Lives on the stack of the `join` that published it, which does not
+/// return before it is done or taken back.
+struct HandOff<F, R> {
+    done: AtomicBool,
+    work: UnsafeCell<Option<F>>,
+    result: UnsafeCell<Option<std::thread::Result<R>>>,
+}
+
+/// A type-erased pointer to a `HandOff` and the function that runs it.
+struct Erased {
+    run: unsafe fn(*const ()),
+    data: *const (),
+}
+
+/// The one pending hand-off (null when none).
+static SLOT: AtomicPtr<Erased> = AtomicPtr::new(std::ptr::null_mut());
+
+/// Runs a `HandOff<F, R>` taken from `SLOT`.
+///
+/// # Safety
+/// `data` must point to a live `HandOff<F, R>` that this thread took from `SLOT`.
+unsafe fn run_erased<F: FnOnce() -> R, R>(data: *const ()) {
+    // SAFETY: per the contract, the hand-off is alive until `done` is stored, and only the
+    // thread that took it touches `work` and `result` until then.
+    unsafe {
+        let h = &*(data as *const HandOff<F, R>);
+        let f = (*h.work.get()).take().expect("a hand-off runs once");
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+        *h.result.get() = Some(r);
+        h.done.store(true, Ordering::Release);
+    }
+}
+
+/// Takes and runs the pending hand-off, if any. Returns whether it ran one.
+fn run_handed_off() -> bool {
+    let p = SLOT.swap(std::ptr::null_mut(), Ordering::AcqRel);
+    if p.is_null() {
+        return false;
+    }
+    // SAFETY: a published `Erased` stays alive until its hand-off is done or taken back, and
+    // the swap made this thread its only taker.
+    HAND_OFFS.fetch_add(1, Ordering::Relaxed);
+    unsafe {
+        let e = &*p;
+        (e.run)(e.data);
+    }
+    true
+}
+
+/// `rayon::join`, except on a two-thread pool while a step runs alone: `b` is offered in a
+/// hand-off slot that the other thread watches; whichever thread waits for the other runs
+/// pending hand-offs or spins, and never sleeps. (rayon's waiting thread sleeps after some 30
+/// µs without work, and waking it costs tens of µs more: measured as 15 % of a two-thread
+/// step, idle between the step's parallel regions.) Which thread runs what changes no result.
+pub(crate) fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    if !PAIRED.get() {
+        return rayon::join(a, b);
+    }
+    let h = HandOff {
+        done: AtomicBool::new(false),
+        work: UnsafeCell::new(Some(b)),
+        result: UnsafeCell::new(None),
+    };
+    let erased = Erased {
+        run: run_erased::<B, RB>,
+        data: &h as *const HandOff<B, RB> as *const (),
+    };
+    let me = &erased as *const Erased as *mut Erased;
+    if SLOT
+        .compare_exchange(
+            std::ptr::null_mut(),
+            me,
+            Ordering::AcqRel,
+            Ordering::Acquire,
+        )
+        .is_err()
+    {
+        // The slot holds a bigger piece of work (published higher up): run both here.
+        let ra = a();
+        let b = h.work.into_inner().expect("not handed off");
+        return (ra, b());
+    }
+    let ra = std::panic::catch_unwind(std::panic::AssertUnwindSafe(a));
+    if SLOT
+        .compare_exchange(
+            me,
+            std::ptr::null_mut(),
+            Ordering::AcqRel,
+            Ordering::Acquire,
+        )
+        .is_ok()
+    {
+        // Not taken: run `b` here.
+        let ra = ra.unwrap_or_else(|p| std::panic::resume_unwind(p));
+        let b = h.work.into_inner().expect("not handed off");
+        return (ra, b());
+    }
+    while !h.done.load(Ordering::Acquire) {
+        if !run_handed_off() {
+            std::hint::spin_loop();
+        }
+    }
+    let rb = h
+        .result
+        .into_inner()
+        .expect("a finished hand-off has a result");
+    let ra = ra.unwrap_or_else(|p| std::panic::resume_unwind(p));
+    (
+        ra,
+        rb.unwrap_or_else(|p: Box<dyn Any + Send>| std::panic::resume_unwind(p)),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Sum of `lo..hi` by halves through `join`.
+    fn sum(lo: u64, hi: u64) -> u64 {
+        if hi - lo <= 16 {
+            return (lo..hi).sum();
+        }
+        let mid = (lo + hi) / 2;
+        let (a, b) = join(|| sum(lo, mid), || sum(mid, hi));
+        a + b
+    }
+
+    #[test]
+    fn paired_joins_run_each_half_once_and_pass_panics_on() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            keep_awake(
+                || {
+                    // Exact integer sums: every leaf ran exactly once, whoever ran it.
+                    for n in [1u64, 17, 1000, 100_000] {
+                        assert_eq!(sum(0, n), n * (n - 1) / 2);
+                    }
+                    // A panic in either half reaches the caller, and the pair still works.
+                    let left = std::panic::catch_unwind(|| join(|| panic!("left"), || 2));
+                    assert!(left.is_err());
+                    let right =
+                        std::panic::catch_unwind(|| join(|| 1, || -> u32 { panic!("right") }));
+                    assert!(right.is_err());
+                    assert_eq!(join(|| 1, || 2), (1, 2));
+                    assert_eq!(sum(0, 5000), 5000 * 4999 / 2);
+                },
+                true,
+            )
+        });
+    }
 }

@@ -24,7 +24,7 @@
 //! Units are SI: metres, kilograms (densities per m², this is 2D), seconds.
 
 mod awake;
-pub use awake::steps_with_awake_worker;
+pub use awake::{hand_offs_taken, steps_with_awake_worker};
 pub mod bodies;
 pub mod config;
 pub mod coupling;

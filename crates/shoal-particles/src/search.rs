@@ -103,7 +103,7 @@ impl Grid {
             rows_done(&w[from..], &mut piece.aux[from..]);
         };
         let (carry, lists) = (&mut self.weight_carry, &mut self.strip_contacts);
-        rayon::join(
+        crate::awake::join(
             || crate::strips::for_chunks(weight, aux, carry, lists, bounds, &job),
             || side(keys),
         );

@@ -306,7 +306,7 @@ fn gather_range(
     if parallel && n >= 2 * RENUMBER_MIN {
         let mid = n / 2;
         let (left, right) = to.split_at(mid);
-        rayon::join(
+        crate::awake::join(
             || gather_range(perm, from, left, offset, true, slots),
             || gather_range(perm, from, right, offset + mid, true, slots),
         );

@@ -114,7 +114,7 @@ fn run<T, A, B, C, F>(
     let (a0, a1) = a.split_at_mut(mid - offset);
     let (b0, b1) = b.split_at_mut(mid - offset);
     let (c0, c1) = c.split_at_mut(mid - offset);
-    rayon::join(
+    crate::awake::join(
         || {
             run(
                 left,
@@ -226,7 +226,7 @@ fn run_chunks<T, A, L, F>(
     let carry_cut = chunk_start(bounds, km + 1) - chunk_start(bounds, k0 + 1);
     let (cleft, cright) = carry.split_at_mut(carry_cut);
     let (lleft, lright) = lists.split_at_mut(CHUNK * (km - k0));
-    rayon::join(
+    crate::awake::join(
         || run_chunks(left, aleft, offset, cleft, lleft, bounds, (k0, km), f),
         || run_chunks(right, aright, cut, cright, lright, bounds, (km, k1), f),
     );
@@ -268,7 +268,7 @@ fn run_carried<T, A, F>(
     let cut = chunk_start(bounds, km) - offset;
     let (left, right) = data.split_at_mut(cut);
     let (aleft, aright) = aux.split_at_mut(cut);
-    rayon::join(
+    crate::awake::join(
         || run_carried(left, aleft, offset, bounds, (k0, km), f),
         || run_carried(right, aright, offset + cut, bounds, (km, k1), f),
     );
