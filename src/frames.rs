@@ -142,13 +142,16 @@ impl FrameRecorder {
     /// Call after every step: extends the trails and draws a frame when one is due.
     pub fn observe(&mut self, sim: &Simulation) -> Result<(), RenderError> {
         let pose = sim.pose();
-        if sim.steps() % 10 == 0 {
+        if sim.steps().is_multiple_of(10) {
             self.centers.push(pose.center);
             self.fronts.push(pose.front);
         }
         // Half a step of slack: times are counted in f32 steps and must not fall off the ends.
         let (t, slack) = (sim.time(), 0.5 * sim.settings.dt as f64);
-        if sim.steps() % self.every != 0 || t < self.window.0 - slack || t > self.window.1 + slack {
+        if !sim.steps().is_multiple_of(self.every)
+            || t < self.window.0 - slack
+            || t > self.window.1 + slack
+        {
             return Ok(());
         }
         let frame = frame_of(sim, &self.centers, &self.fronts);

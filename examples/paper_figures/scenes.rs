@@ -33,7 +33,7 @@ struct Trails {
 
 impl Trails {
     fn observe(&mut self, sim: &Simulation) {
-        if sim.steps() % 10 == 0 {
+        if sim.steps().is_multiple_of(10) {
             let p = sim.pose();
             self.center.push(p.center);
             self.front.push(p.front);

@@ -94,7 +94,7 @@ impl Recorder {
 
     /// True when a sample is due after `steps` steps.
     pub fn due(&self, steps: u64) -> bool {
-        steps % self.interval_steps == 0
+        steps.is_multiple_of(self.interval_steps)
     }
 
     /// Stores a sample (and writes it through).

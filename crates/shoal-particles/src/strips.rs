@@ -232,6 +232,9 @@ fn run_chunks<T, A, L, F>(
     );
 }
 
+/// Carried strips handled by one job of [`for_carried_strips`].
+const CARRIED_PER_JOB: usize = 8;
+
 /// Calls `f(first_slot, slots, aux)` on the first strip of every [`for_chunks`] job but the
 /// first (the strips its carries go into), all at once: the slots of one strip each.
 pub(crate) fn for_carried_strips<T, A, F>(data: &mut [T], aux: &mut [A], bounds: &[u32], f: &F)
@@ -259,9 +262,13 @@ fn run_carried<T, A, F>(
     A: Send,
     F: Fn(usize, &mut [T], &mut [A]) + Sync,
 {
-    if k1 - k0 == 1 {
-        let len = bounds[CHUNK * k0 + 1] as usize - offset;
-        f(offset, &mut data[..len], &mut aux[..len]);
+    if k1 - k0 <= CARRIED_PER_JOB {
+        // A carried strip is a few hundred additions: a fork per strip cost more than that.
+        for k in k0..k1 {
+            let lo = chunk_start(bounds, k) - offset;
+            let hi = bounds[CHUNK * k + 1] as usize - offset;
+            f(offset + lo, &mut data[lo..hi], &mut aux[lo..hi]);
+        }
         return;
     }
     let km = (k0 + k1) / 2;
