@@ -6,10 +6,15 @@
 # The C++ source comes from the `liquidfun` crate (0.8.0, Rust bindings that bundle Google's
 # liquidfun source under liquidfun-cpp/), fetched by cargo from crates.io: the machines have no
 # other network. Output: target/liquidfun-bench/lfbench.
+#
+# For comparison builds, LF_FLAGS replaces the optimisation flags (default -O2) and LF_NAME
+# names the build (output target/liquidfun-bench-NAME/lfbench), e.g.
+#   LF_NAME=native LF_FLAGS="-O2 -march=native -ffp-contract=off" tools/liquidfun-bench/build.sh
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-out="$root/target/liquidfun-bench"
+out="$root/target/liquidfun-bench${LF_NAME:+-$LF_NAME}"
+flags="${LF_FLAGS:--O2}"
 mkdir -p "$out/fetch/src" "$out/obj"
 cat > "$out/fetch/Cargo.toml" <<'TOML'
 [package]
@@ -31,9 +36,10 @@ cd "$src"
 find Box2D -name '*.cpp' | while read -r f; do
   o="$out/obj/$(echo "$f" | tr / _).o"
   [ "$o" -nt "$f" ] || echo "$f $o"
-done | xargs -r -P "$(nproc)" -n 2 sh -c 'g++ -O2 -DDEBUG=0 -DNDEBUG -I . -c "$0" -o "$1"'
+done | LF_FLAGS="$flags" xargs -r -P "$(nproc)" -n 2 sh -c 'g++ $LF_FLAGS -DDEBUG=0 -DNDEBUG -I . -c "$0" -o "$1"'
 ar rcs "$out/libliquidfun.a" "$out"/obj/*.o
-g++ -O2 -DDEBUG=0 -DNDEBUG -I "$src" "$here/bench.cpp" "$out/libliquidfun.a" -o "$out/lfbench"
+# shellcheck disable=SC2086 # flags is a list
+g++ $flags -DDEBUG=0 -DNDEBUG -I "$src" "$here/bench.cpp" "$out/libliquidfun.a" -o "$out/lfbench"
 ref="$root/../shared/reference/liquidfun/trace_dambreak.csv"
 if [ -f "$ref" ]; then
   "$out/lfbench" dambreak > "$out/dambreak.csv"

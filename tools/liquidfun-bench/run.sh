@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The liquidfun tank with fluid_tank's arguments, pinned to one core like BASELINE.md:
 #   tools/liquidfun-bench/run.sh --side 20 --groups 2 --warmup 200 --steps 1000
-# prints fluid_tank's RESULT line (median ms per step over the timed steps).
+# prints fluid_tank's RESULT line (median ms per step over the timed steps). LF_NAME picks a
+# comparison build of build.sh.
 set -euo pipefail
-bin="$(cd "$(dirname "$0")/../.." && pwd)/target/liquidfun-bench/lfbench"
+bin="$(cd "$(dirname "$0")/../.." && pwd)/target/liquidfun-bench${LF_NAME:+-$LF_NAME}/lfbench"
 side=20 groups=2 warmup=200 steps=2000
 while [ $# -gt 0 ]; do
   case "$1" in
