@@ -18,19 +18,17 @@ impl Grid {
         let keys = &self.keys;
         let bounds = &self.strip_bounds;
         let room = self.high_water + self.high_water / 4 + 64;
+        let sorted = Sorted {
+            keys,
+            pos,
+            inv_d,
+            sq_d,
+        };
         let work = |(s, out): (usize, &mut Vec<Contact>)| {
             out.clear();
             out.reserve(room);
-            find_range(
-                keys,
-                pos,
-                bounds[s] as usize,
-                bounds[s + 1] as usize,
-                inv_d,
-                sq_d,
-                out,
-                &mut NoWeights,
-            );
+            let rows = (bounds[s] as usize, bounds[s + 1] as usize);
+            find_range(&sorted, rows, out, &mut NoWeights);
         };
         let lists = &mut self.strip_contacts[..strips];
         if parallel {
@@ -70,6 +68,12 @@ impl Grid {
         let bounds = &self.strip_bounds;
         let room = self.high_water + self.high_water / 4 + 64;
         self.weight_carry.resize(weight.len(), 0.0);
+        let sorted = Sorted {
+            keys,
+            pos,
+            inv_d,
+            sq_d,
+        };
         let job = |piece: crate::strips::ChunkPiece<'_, f32, A, Vec<Contact>>| {
             let (w, carry, off) = (piece.data, piece.carry, piece.offset);
             w.fill(0.0);
@@ -92,7 +96,7 @@ impl Grid {
                     end,
                     bottom_in_carry: last_row,
                 };
-                find_range(keys, pos, start, stop, inv_d, sq_d, out, &mut sink);
+                find_range(&sorted, (start, stop), out, &mut sink);
             }
             // Only the first row still waits for its carry (none comes into row 0).
             let from = if piece.strip == 0 {
@@ -372,44 +376,58 @@ mod simd4 {
 /// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
 /// neighbours in the next row between one diameter left and right. On AVX-512 CPUs this is
 /// `avx512::find_range`, which gives the same lists and weights bit for bit.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn find_range<S: WeightSink>(
-    keys: &[u64],
-    pos: &[Vec2],
-    start: usize,
-    end: usize,
-    inv_d: f32,
-    sq_d: f32,
+    sorted: &Sorted<'_>,
+    (start, end): (usize, usize),
     out: &mut Vec<Contact>,
     sink: &mut S,
 ) {
     #[cfg(target_arch = "x86_64")]
     if avx512::enabled() {
         // SAFETY: `enabled` checked that the CPU has AVX-512F.
-        unsafe { avx512::find_range(keys, pos, start, end, inv_d, sq_d, out, sink) };
+        unsafe { avx512::find_range(sorted, (start, end), out, sink) };
         return;
     }
-    find_range_portable(keys, pos, start, end, inv_d, sq_d, out, sink);
+    find_range_portable(sorted, (start, end), out, sink);
+}
+
+/// The sorted particles a search reads: keys and positions by slot, the inverse diameter
+/// (1/m) and the squared diameter (m²).
+#[derive(Clone, Copy)]
+struct Sorted<'a> {
+    keys: &'a [u64],
+    pos: &'a [Vec2],
+    inv_d: f32,
+    sq_d: f32,
+}
+
+impl Sorted<'_> {
+    /// First slot of the next row's candidates of slot `start` (one diameter left of it).
+    fn first_below(&self, start: usize) -> usize {
+        let from = self.keys[start] + BOTTOM_LEFT;
+        self.keys.partition_point(|&k| k < from)
+    }
 }
 
 /// [`find_range`] on SSE2 (the x86_64 baseline) or scalar code.
-#[allow(clippy::too_many_arguments)]
 fn find_range_portable<S: WeightSink>(
-    keys: &[u64],
-    pos: &[Vec2],
-    start: usize,
-    end: usize,
-    inv_d: f32,
-    sq_d: f32,
+    sorted: &Sorted<'_>,
+    (start, end): (usize, usize),
     out: &mut Vec<Contact>,
     sink: &mut S,
 ) {
+    let Sorted {
+        keys,
+        pos,
+        inv_d,
+        sq_d,
+    } = *sorted;
     let n = keys.len();
     if start >= end {
         return;
     }
-    let mut c = keys.partition_point(|&k| k < keys[start] + BOTTOM_LEFT);
+    let mut c = sorted.first_below(start);
     let mut right_end = start + 1;
     let mut bottom_end = c;
     for a in start..end {

@@ -5,7 +5,7 @@
 //! and without FMA, and the weights are summed in the same order, so the contact lists and
 //! weights are bit for bit those of the SSE2 path (`tests::matches_the_portable_search`).
 
-use super::{WeightSink, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
+use super::{Sorted, WeightSink, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
 use crate::grid::Contact;
 use glam::Vec2;
 use std::arch::x86_64::*;
@@ -71,24 +71,20 @@ const LAYOUT: Layout = {
 /// # Safety
 /// The CPU must support AVX-512F (see [`enabled`]).
 #[target_feature(enable = "avx512f,popcnt")]
-#[allow(clippy::too_many_arguments)]
 pub(super) unsafe fn find_range<S: WeightSink>(
-    keys: &[u64],
-    pos: &[Vec2],
-    start: usize,
-    end: usize,
-    inv_d: f32,
-    sq_d: f32,
+    sorted: &Sorted<'_>,
+    (start, end): (usize, usize),
     out: &mut Vec<Contact>,
     sink: &mut S,
 ) {
     if start >= end {
         return;
     }
-    let mut c = keys.partition_point(|&k| k < keys[start] + BOTTOM_LEFT);
+    let (keys, pos) = (sorted.keys, sorted.pos);
+    let mut c = sorted.first_below(start);
     let mut right_end = start + 1;
     let mut bottom_end = c;
-    let k = Consts::new(inv_d, sq_d);
+    let k = Consts::new(sorted.inv_d, sorted.sq_d);
     // The weights of slots `a .. a + 16` (those before `end`), with the right contributions
     // so far: they stay in this register, not memory, as a loop-carried value of a few cycles
     // (through memory, each particle's masked stores would hold up the next one's loads).
@@ -450,7 +446,7 @@ unsafe fn store_records(dst: *mut i32, a_lanes: __m512i, packed: &[__m512i; 4], 
 
 #[cfg(test)]
 mod tests {
-    use super::super::{find_range_portable, JobWeights, NoWeights};
+    use super::super::{find_range_portable, JobWeights, NoWeights, Sorted};
     use crate::grid::{key_of_scaled, Contact};
     use glam::Vec2;
 
@@ -542,33 +538,22 @@ mod tests {
                         end,
                         bottom_in_carry: in_carry,
                     };
+                    let sorted = Sorted {
+                        keys: &keys,
+                        pos: &pos,
+                        inv_d: 1.0,
+                        sq_d: 1.0,
+                    };
+                    let rows = (start, end);
                     if avx {
                         // SAFETY: AVX-512F was detected above.
                         unsafe {
-                            super::find_range(&keys, &pos, start, end, 1.0, 1.0, out, &mut sink);
-                            super::find_range(
-                                &keys,
-                                &pos,
-                                start,
-                                end,
-                                1.0,
-                                1.0,
-                                &mut plain,
-                                &mut NoWeights,
-                            );
+                            super::find_range(&sorted, rows, out, &mut sink);
+                            super::find_range(&sorted, rows, &mut plain, &mut NoWeights);
                         }
                     } else {
-                        find_range_portable(&keys, &pos, start, end, 1.0, 1.0, out, &mut sink);
-                        find_range_portable(
-                            &keys,
-                            &pos,
-                            start,
-                            end,
-                            1.0,
-                            1.0,
-                            &mut plain,
-                            &mut NoWeights,
-                        );
+                        find_range_portable(&sorted, rows, out, &mut sink);
+                        find_range_portable(&sorted, rows, &mut plain, &mut NoWeights);
                     }
                     let tail = &out[out.len() - plain.len()..];
                     assert!(plain.iter().zip(tail).all(|(p, q)| bits(p) == bits(q)));
