@@ -13,12 +13,14 @@ use std::sync::OnceLock;
 
 const _: () = assert!(std::mem::size_of::<Contact>() == 20);
 
-/// Whether the search runs on AVX-512: the CPU has AVX-512F and `SHOAL_NO_AVX512` is unset
-/// (it exists to time the portable path on the same machine).
+/// Whether the search runs on AVX-512: the CPU (and the OS) support AVX-512F and POPCNT, and
+/// `SHOAL_NO_AVX512` is unset (it exists to time the portable path on the same machine).
 pub(crate) fn enabled() -> bool {
     static ON: OnceLock<bool> = OnceLock::new();
     *ON.get_or_init(|| {
-        std::env::var_os("SHOAL_NO_AVX512").is_none() && is_x86_feature_detected!("avx512f")
+        std::env::var_os("SHOAL_NO_AVX512").is_none()
+            && is_x86_feature_detected!("avx512f")
+            && is_x86_feature_detected!("popcnt")
     })
 }
 
@@ -502,7 +504,7 @@ mod tests {
 
     #[test]
     fn matches_the_portable_search() {
-        if !is_x86_feature_detected!("avx512f") {
+        if !(is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("popcnt")) {
             eprintln!("skipped: this CPU has no AVX-512F");
             return;
         }
