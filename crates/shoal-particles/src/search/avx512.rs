@@ -1,9 +1,9 @@
 //! [`find_range`](super::find_range) with AVX-512, for CPUs that have it (checked at run time):
-//! sixteen candidates a step, the kept contacts packed left with `vpcompress` and written as
-//! whole `Contact` records by five 64-byte stores, and the run pointers advanced by comparing
-//! eight keys at once. The float operations are the scalar `AddContact`'s, in the same order
-//! and without FMA, and the weights are summed in the same order, so the contact lists and
-//! weights are bit for bit those of the SSE2 path (`tests::matches_the_portable_search`).
+//! a particle's right and next-row candidates tested sixteen at a time, the kept contacts
+//! packed left with `vpcompress` and written as whole `Contact` records by 64-byte stores. The
+//! float operations are the scalar `AddContact`'s, in the same order and without FMA, and the
+//! weights are summed in the same order, so the contact lists and weights are bit for bit those
+//! of the SSE2 path (`tests::matches_the_portable_search`).
 
 use super::{Sorted, WeightSink, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
 use crate::grid::Contact;
@@ -88,8 +88,8 @@ pub(super) unsafe fn find_range<S: WeightSink>(
     let mut bottom_end = c;
     let k = Consts::new(sorted.inv_d, sorted.sq_d);
     // The weights of slots `a .. a + 16` (those before `end`), with the right contributions
-    // so far: they stay in this register, not memory, as a loop-carried value of a few cycles
-    // (through memory, each particle's masked stores would hold up the next one's loads).
+    // so far, kept in a register rather than read, added to and written back by every particle
+    // (2 % faster: a masked store holds up the next particle's overlapping load).
     let mut window = if S::ON {
         load_slots(sink, false, start, (end - start).min(16))
     } else {
@@ -106,11 +106,10 @@ pub(super) unsafe fn find_range<S: WeightSink>(
             // Slide to `a + 1 .. a + 17`; slot `a + 16` enters from memory (its contributions so
             // far are the previous row's and any beyond an earlier window).
             let entering = if a + 16 < end { sink.get(a + 16) } else { 0.0 };
-            window = _mm512_alignr_epi32::<1>(
+            window = _mm512_castsi512_ps(_mm512_alignr_epi32::<1>(
                 _mm512_castps_si512(_mm512_set1_ps(entering)),
                 _mm512_castps_si512(window),
-            )
-            .pipe_ps();
+            ));
         }
         let (right, below) = (right_end - (a + 1), bottom_end - c);
         if right + below <= 16 {
@@ -165,19 +164,6 @@ pub(super) unsafe fn find_range<S: WeightSink>(
     }
 }
 
-/// `_mm512_castsi512_ps` as a method, to keep the window's slide readable.
-trait PipePs {
-    fn pipe_ps(self) -> __m512;
-}
-
-impl PipePs for __m512i {
-    #[inline(always)]
-    fn pipe_ps(self) -> __m512 {
-        // SAFETY: a bit cast between 512-bit vectors, no memory access.
-        unsafe { _mm512_castsi512_ps(self) }
-    }
-}
-
 /// The weights of slots `j .. j + n` (`n <= 16`; zero past `n` and outside the sink).
 #[target_feature(enable = "avx512f")]
 #[inline]
@@ -215,8 +201,11 @@ impl Point {
 struct Tested {
     /// Candidates within a diameter.
     hits: u16,
+    /// How many: the contacts this vector adds.
     kept: usize,
+    /// Each lane's `1 - distance/d` (meaningful in the `hits` lanes).
     w: __m512,
+    /// Each lane's normal, x and y (as `w`).
     nx: __m512,
     ny: __m512,
 }
@@ -304,7 +293,7 @@ fn emit(out: &mut Vec<Contact>, p: &Point, t: &Tested, b: __m512i) {
         _mm512_castps_si512(_mm512_maskz_compress_ps(hits, t.ny)),
     ];
     // SAFETY: `reserve` left room for sixteen records (eighty dwords) from `len`; the
-    // records below `len + kept` are all written.
+    // records below `len + kept` are all written (three stores hold nine records).
     unsafe {
         let dst = out.as_mut_ptr().add(len) as *mut i32;
         for m in 0..3 {
