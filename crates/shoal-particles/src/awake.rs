@@ -262,6 +262,9 @@ mod tests {
             .num_threads(2)
             .build()
             .unwrap();
+        // Counted as a step, so that no step of another test pairs up at the same time.
+        STEPPING.fetch_add(1, Ordering::AcqRel);
+        let _stepping = Stepping;
         pool.install(|| {
             keep_awake(
                 || {
