@@ -162,9 +162,9 @@ fn run_handed_off() -> bool {
     if p.is_null() {
         return false;
     }
+    HAND_OFFS.fetch_add(1, Ordering::Relaxed);
     // SAFETY: a published `Erased` stays alive until its hand-off is done or taken back, and
     // the swap made this thread its only taker.
-    HAND_OFFS.fetch_add(1, Ordering::Relaxed);
     unsafe {
         let e = &*p;
         (e.run)(e.data);

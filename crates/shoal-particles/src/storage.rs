@@ -138,10 +138,10 @@ impl Particles {
     /// `perm[i].0`. Slots missing from `perm` must be zombies; their handles are freed. Weight
     /// and pressure are not carried (recomputed each step).
     ///
-    /// In parallel the new slots are cut into ranges, each copying all its arrays: `perm` is
-    /// nearly the identity, so a range reads what the same thread wrote last step (the strip
-    /// jobs split the slots the same way), instead of one thread copying arrays the other
-    /// wrote. Every entry depends on its own old slot only, so the result does not depend on
+    /// In parallel the new slots are cut into halves (then quarters), each copying all its
+    /// arrays: `perm` is nearly the identity and the strip jobs split the slots at about the
+    /// same places, so a range mostly reads what the same thread wrote last step, instead of
+    /// one thread copying arrays the other wrote. Every entry depends on its own old slot only, so the result does not depend on
     /// the thread count.
     ///
     /// With `fold_force = Some(velocity_per_force)`, a pending force is applied on the way
