@@ -1,7 +1,7 @@
 //! Time per step of the particle-only tank against its particle count, with the fitted
 //! power-law exponent.
 //!
-//! `cargo bench --bench particle_scaling` (about a minute). BASELINE.md's tank scene
+//! `cargo bench --bench particle_scaling` (about a minute). liquidfun's reference (tests/data/liquidfun/README.md) tank scene
 //! (`shoal_particles::scenes::tank`: two overlapping groups of the paper's water inside
 //! static walls, dt = 1 ms, no gravity) with sides 5, 10, 20 and 40 m, fast mode, one thread,
 //! after 200 warm-up steps. `crates/shoal-particles/benches/fluid.rs` (group `scaling`)

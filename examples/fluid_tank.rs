@@ -1,4 +1,4 @@
-//! The paper's tank scene (BASELINE.md (a)/(c)): a square of water filled by `--groups`
+//! The paper's tank scene (tests/data/liquidfun/README.md): a square of water filled by `--groups`
 //! identical groups inside static box walls, no gravity, dt = 1 ms. Prints one `RESULT` line
 //! with the same keys as the liquidfun harness.
 //!

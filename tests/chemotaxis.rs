@@ -1,5 +1,5 @@
 //! Swimmers A and B approach the gradient source and C leaves it, from fixed starts, in a tank
-//! small enough for CI (SPEC.md §3 controllers, §5 results).
+//! small enough for CI (docs/model.md §3 controllers, §5 results).
 
 use glam::Vec2;
 use shoal_env::{

@@ -79,7 +79,7 @@ fn cloud_count_stays_in_band_and_centroid_follows_swimmer_a() {
     assert!(s.pose().center.is_finite());
 }
 
-/// The paper's 7 m two-group block (SPEC.md §1): free, it is tens of metres across after 200
+/// The paper's 7 m two-group block (docs/model.md §1): free, it is tens of metres across after 200
 /// steps; as a cloud held by the restoring force (created over 7 m, confined to half that
 /// area) around a swimmer that never strokes, it stays together for 1.5 s.
 #[test]
@@ -105,7 +105,7 @@ fn cloud_without_swimming_holds_together_unlike_the_free_block() {
         );
         (hi - lo).max_element()
     };
-    // SPEC.md measured 45 x 54 m in liquidfun; 20 m leaves room for ordering differences and
+    // liquidfun measured 45 x 54 m (docs/model.md §1); 20 m leaves room for ordering differences and
     // is still three times the block.
     let free_width = width(&free);
     assert!(free_width > 20.0, "free block only {free_width} m wide");

@@ -1,9 +1,9 @@
-//! shoal-particles against liquidfun 1.1.0 reference traces (BASELINE.md §d).
+//! shoal-particles against liquidfun 1.1.0 reference traces (tests/data/liquidfun/README.md).
 //!
 //! `SolverMode::LiquidfunOrder` reproduces liquidfun's float operations and contact order
 //! (including libstdc++'s tie order), so the dam break is compared bit for bit. The parallel
 //! mode changes the Gauss–Seidel order, and liquidfun amplifies rounding differences
-//! (ALGORITHM.md §12.14), so it is compared statistically.
+//! (docs/liquidfun-algorithm.md §12.14), so it is compared statistically.
 
 mod common;
 
@@ -102,7 +102,7 @@ fn dam_break_energy_curves() {
     }
 }
 
-/// Coincident pairs: particle contacts with normal exactly zero (ALGORITHM.md §3).
+/// Coincident pairs: particle contacts with normal exactly zero (docs/liquidfun-algorithm.md §3).
 fn coincident_pairs(system: &ParticleSystem) -> usize {
     system
         .contacts()

@@ -1,4 +1,4 @@
-//! The World with joints against liquidfun 1.1.0's reference traces (BASELINE.md §d): the four
+//! The World with joints against liquidfun 1.1.0's reference traces (tests/data/liquidfun/README.md): the four
 //! distance-spring runs and the two pendulum runs, step by step, plus the pendulum period
 //! against the exact large-amplitude analytic period.
 //!
@@ -25,7 +25,7 @@ fn close(ours: f32, theirs: f64) -> bool {
     ((ours as f64) - theirs).abs() <= (2e-7 * theirs.abs()).max(1e-9)
 }
 
-/// BASELINE.md: two dynamic circles r = 0.005 m of density 1/(π r²) (1 kg as liquidfun
+/// As liquidfun's reference trace (tests/data/liquidfun/README.md): two dynamic circles r = 0.005 m of density 1/(π r²) (1 kg as liquidfun
 /// computes it), at (0,0) and (2.5,0); distance joint at the centres, length 2 m,
 /// `frequency_hz`, damping ratio 1; no gravity.
 fn spring_world(frequency_hz: f32) -> (World, BodyHandle, BodyHandle) {
@@ -113,7 +113,7 @@ fn spring_runs_with_8_and_1_iterations_agree() {
     }
 }
 
-/// BASELINE.md: static ground at the origin; a `SetAsBox(0.1, 0.1)` bob of density 1 centred at
+/// As liquidfun's reference trace (tests/data/liquidfun/README.md): static ground at the origin; a `SetAsBox(0.1, 0.1)` bob of density 1 centred at
 /// (1,0); `b2RevoluteJointDef::Initialize(ground, bob, (0,0))`; gravity (0,−10).
 fn pendulum_world() -> (World, BodyHandle) {
     let mut world = World::new(Vec2::new(0.0, -10.0));

@@ -46,7 +46,7 @@ fn turned(s: &RunSummary) -> f32 {
 }
 
 /// Synchronous strokes at 14.32 Hz travel forward in the tank; at 1 Hz, and without fluid,
-/// they do not (SPEC.md §5). 10 m tank, 3 s (2.3 s of strokes).
+/// they do not (docs/model.md §5). 10 m tank, 3 s (2.3 s of strokes).
 #[test]
 fn forward_swimming_needs_water_and_frequency() {
     let fast = run(
@@ -90,7 +90,7 @@ fn forward_swimming_needs_water_and_frequency() {
     );
 }
 
-/// Anti-phase sides swim backwards in the tank (SPEC.md §5).
+/// Anti-phase sides swim backwards in the tank (docs/model.md §5).
 #[test]
 fn anti_phase_swims_backwards() {
     let s = run(
@@ -105,7 +105,7 @@ fn anti_phase_swims_backwards() {
 }
 
 /// A 90-degree lead of the right side turns the swimmer left, the reverse turns it right, in
-/// the tank and without fluid, and more slowly without fluid (SPEC.md §5).
+/// the tank and without fluid, and more slowly without fluid (docs/model.md §5).
 #[test]
 fn phase_lead_turns_towards_the_lagging_side() {
     let right_leads = gait(0.0, FRAC_PI_2, 90.0, StrokeShape::Sine);

@@ -9,7 +9,7 @@
 #
 # A build is any program that takes fluid_tank's arguments and prints its RESULT line. With
 # PIN=C every build runs under `taskset -c C` (for one-thread runs: liquidfun's run.sh pins
-# itself to core 0, as BASELINE.md did).
+# itself to core 0, as liquidfun's reference timings were).
 set -euo pipefail
 rounds=$1
 args=$2

@@ -3,24 +3,13 @@
 
 use std::path::PathBuf;
 
-/// The `shared/reference/liquidfun` folder: `$SHOAL_SHARED/reference/liquidfun` if set, else the
-/// first `shared/` found beside an ancestor of this package (CI clones sit beside `shared/`).
+/// The folder of liquidfun's reference traces: `tests/data/liquidfun` of the repository, or
+/// `$SHOAL_SHARED/reference/liquidfun` if that is set (to test against another copy).
 pub fn liquidfun_dir() -> PathBuf {
     if let Ok(dir) = std::env::var("SHOAL_SHARED") {
         return PathBuf::from(dir).join("reference/liquidfun");
     }
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for ancestor in manifest.ancestors() {
-        let candidate = ancestor.join("shared/reference/liquidfun");
-        if candidate.is_dir() {
-            return candidate;
-        }
-    }
-    panic!(
-        "liquidfun reference traces not found: no shared/reference/liquidfun beside any ancestor of {} \
-         (set SHOAL_SHARED to the shared/ folder)",
-        manifest.display()
-    );
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/liquidfun")
 }
 
 /// A numeric CSV table: column names and rows of numbers.

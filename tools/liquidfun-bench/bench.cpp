@@ -1,6 +1,6 @@
 // Side-by-side harness for liquidfun 1.1 (tools/liquidfun-bench/build.sh builds it from the
-// `liquidfun` crate's bundled C++ source), with the scene settings of ../shared/reference/
-// liquidfun/BASELINE.md. `lfbench dambreak` prints the reference dam-break trace;
+// `liquidfun` crate's bundled C++ source), with the scene settings of the reference traces
+// (tests/data/liquidfun/README.md). `lfbench dambreak` prints the reference dam-break trace;
 // `lfbench tank SIDE GROUPS WARMUP STEPS` prints fluid_tank's RESULT line.
 #include <Box2D/Box2D.h>
 #include <chrono>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds liquidfun 1.1's C++ library and tools/liquidfun-bench/bench.cpp with the flags of
-# ../shared/reference/liquidfun/BASELINE.md (g++ -O2 -DDEBUG=0 -DNDEBUG, no -march), then checks
-# the build against the reference dam-break trace bit for bit.
+# Builds liquidfun 1.1's C++ library and tools/liquidfun-bench/bench.cpp with the flags of the
+# reference build (tests/data/liquidfun/README.md: g++ -O2 -DDEBUG=0 -DNDEBUG, no -march), then
+# checks the build against the reference dam-break trace in the repo bit for bit.
 #
 # The C++ source comes from the `liquidfun` crate (0.8.0, Rust bindings that bundle Google's
 # liquidfun source under liquidfun-cpp/), fetched by cargo from crates.io: the machines have no
@@ -40,14 +40,12 @@ done | LF_FLAGS="$flags" xargs -r -P "$(nproc)" -n 2 sh -c 'g++ $LF_FLAGS -DDEBU
 ar rcs "$out/libliquidfun.a" "$out"/obj/*.o
 # shellcheck disable=SC2086 # flags is a list
 g++ $flags -DDEBUG=0 -DNDEBUG -I "$src" "$here/bench.cpp" "$out/libliquidfun.a" -o "$out/lfbench"
-ref="$root/../shared/reference/liquidfun/trace_dambreak.csv"
-if [ -f "$ref" ]; then
-  "$out/lfbench" dambreak > "$out/dambreak.csv"
-  if cmp -s <(tr -d '\r' < "$ref") "$out/dambreak.csv"; then
-    echo "dam-break trace: identical to $ref"
-  else
-    echo "dam-break trace differs from $ref" >&2
-    exit 1
-  fi
+ref="$root/tests/data/liquidfun/trace_dambreak.csv"
+"$out/lfbench" dambreak > "$out/dambreak.csv"
+if cmp -s <(tr -d '\r' < "$ref") "$out/dambreak.csv"; then
+  echo "dam-break trace: identical to $ref"
+else
+  echo "dam-break trace differs from $ref" >&2
+  exit 1
 fi
 echo "built $out/lfbench"

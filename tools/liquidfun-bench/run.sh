@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The liquidfun tank with fluid_tank's arguments, pinned to one core like BASELINE.md:
+# The liquidfun tank with fluid_tank's arguments, pinned to one core as liquidfun's reference
+# timings were (tests/data/liquidfun/README.md):
 #   tools/liquidfun-bench/run.sh --side 20 --groups 2 --warmup 200 --steps 1000
 # prints fluid_tank's RESULT line (median ms per step over the timed steps). LF_NAME picks a
 # comparison build of build.sh.

@@ -1,4 +1,4 @@
-//! The particle cloud (SPEC.md §2; the paper's "reduced particle-based simulation"): water only
+//! The particle cloud (docs/model.md §2; the paper's "reduced particle-based simulation"): water only
 //! in a square centred on the swimmer and moving with it, held by a weak inward force, with one
 //! particle a step exchanged from a random place to just outside the edge the swimmer swims
 //! towards, which induces a current against the swimmer's motion.
@@ -25,7 +25,7 @@ pub struct ParticleCloudDef {
     /// The weakly held water, created over `creation_area_ratio` times the square, spreads
     /// past it: with the triangle its edge settles about 2.9 m from the centre, 0.9–1.1 body
     /// lengths beyond the faces (the swimmer's influence on the water falls to almost nil at
-    /// about 1.5, SPEC.md §2). It holds about 1,040 particles, a twenty-second of the 20 m
+    /// about 1.5, docs/model.md §2). It holds about 1,040 particles, a twenty-second of the 20 m
     /// tank's. Until the third session the default was 0.33 (a 3.5 m square, 1,440
     /// particles, the edge 1.0–1.3 body lengths beyond the faces); over the paper's 40 starts
     /// Swimmer B's chemotaxis is the same at both (40/40 reach the source and end within
@@ -54,7 +54,7 @@ pub struct ParticleCloudDef {
     /// holding the water together adds no momentum to it (`false`, the paper's plain spring).
     /// The spring acts in the frame of the square, which moves with the swimmer, so water
     /// left behind at the trailing edge is pulled along and drags the cloud with the swimmer
-    /// (the positive feedback of SPEC.md §2): with one exchange a step Swimmer C in the 3.5 m
+    /// (the positive feedback of docs/model.md §2): with one exchange a step Swimmer C in the 3.5 m
     /// cloud (0.33 body lengths) ended a median 690 m from the source after 90 s (7.7 m/s). Taking the push back
     /// is no cure: swimmer and cloud then form a closed system whose centre of mass cannot
     /// move, the 0.25 kg of water cannot take up the 4.5 kg swimmer's momentum, and the
@@ -63,7 +63,7 @@ pub struct ParticleCloudDef {
     pub momentum_neutral_restoring: bool,
     /// Damping rate of the outward velocity of particles beyond the boundary, 1/s (inward
     /// motion is left alone, so injected particles drift in freely). Without it the spray of
-    /// the two groups' violent start (SPEC.md §1: kicks near 50 m/s) outruns any weak spring.
+    /// the two groups' violent start (docs/model.md §1: kicks near 50 m/s) outruns any weak spring.
     pub restoring_damping: f32,
     /// Particles deleted at random and re-created in front each step (1 in the paper). The
     /// injection shifts the cloud's centroid forward without moving water, which cancels the
@@ -423,7 +423,7 @@ impl ParticleCloud {
 
 /// The side of a square of water around the swimmer: `side` if given, else the swimmer's
 /// length plus `reach_body_lengths` body lengths on each side (where its influence on the water
-/// has faded, SPEC.md §2).
+/// has faded, docs/model.md §2).
 pub(crate) fn side_around_swimmer(
     world: &World,
     swimmer: &Swimmer,

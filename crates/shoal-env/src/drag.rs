@@ -1,4 +1,4 @@
-//! The Sfakiotakis–Tsakiris quadratic drag model (SPEC.md §2): no particles; every face in
+//! The Sfakiotakis–Tsakiris quadratic drag model (docs/model.md §2): no particles; every face in
 //! contact with the water feels `F_T = -λ_T sgn(v_T) v_T²` along the face and
 //! `F_N = -λ_N sgn(v_N) v_N²` across it, with `λ = ½ ρ C l`.
 

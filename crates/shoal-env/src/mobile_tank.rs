@@ -1,4 +1,4 @@
-//! The mobile tank (SPEC.md §2, the paper's Figure 16): a small walled tank that follows the
+//! The mobile tank (docs/model.md §2, the paper's Figure 16): a small walled tank that follows the
 //! swimmer and holds pressure like the full tank; water that the trailing wall would sweep up
 //! is re-created at the leading wall, so the water stays still in the world while the tank
 //! slides over it (a current relative to the tank, none relative to still water around the
@@ -39,7 +39,7 @@ pub struct MobileTankDef {
     /// `reach_body_lengths` body lengths on each side (8 m for the triangle, 12 m for the jet).
     pub side: Option<f32>,
     /// How far the swimmer's influence on the water reaches beyond its faces, body lengths
-    /// (1.5, SPEC.md §2).
+    /// (1.5, docs/model.md §2).
     pub reach_body_lengths: f32,
     /// Wall thickness, m.
     pub wall_thickness: f32,

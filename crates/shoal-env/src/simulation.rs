@@ -1,4 +1,4 @@
-//! The coupled world and its step: one function that reads top to bottom (DESIGN.md).
+//! The coupled world and its step: one function that reads top to bottom.
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvError, EnvResult};
@@ -127,7 +127,7 @@ impl Simulation {
         self.steps as f64 * self.settings.dt as f64
     }
 
-    /// One step, in liquidfun's order (ALGORITHM.md §1): the controller reads the sensors and
+    /// One step, in liquidfun's order (docs/liquidfun-algorithm.md §1): the controller reads the sensors and
     /// sets joint targets; the environment does its upkeep; the rigid narrow phase; the fluid
     /// against the bodies as they stand, its impulses going into body velocities; the rigid
     /// solve.

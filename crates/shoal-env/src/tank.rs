@@ -1,4 +1,4 @@
-//! The full particle tank (SPEC.md §2): a walled square filled with the paper's two
+//! The full particle tank (docs/model.md §2): a walled square filled with the paper's two
 //! overlapping water groups.
 
 use crate::environment::Environment;

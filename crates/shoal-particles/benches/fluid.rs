@@ -1,4 +1,4 @@
-//! Fluid benchmarks on BASELINE.md's scenes (liquidfun 1.1.0: 4.486 ms/step for the 20 m tank
+//! Fluid benchmarks on liquidfun's reference (tests/data/liquidfun/README.md) scenes (liquidfun 1.1.0: 4.486 ms/step for the 20 m tank
 //! with two groups, one thread).
 //!
 //! `cargo bench -p shoal-particles --bench fluid` — groups:

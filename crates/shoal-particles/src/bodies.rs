@@ -1,5 +1,5 @@
 //! The rigid bodies as the fluid sees them: a snapshot the caller fills before each fluid step
-//! and reads velocities back from afterwards (DESIGN.md: particles never step bodies).
+//! and reads velocities back from afterwards (particles never step bodies).
 
 use glam::Vec2;
 use shoal_rigid::math::cross;

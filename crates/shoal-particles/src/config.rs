@@ -112,7 +112,7 @@ impl ParticleSystemDef {
     }
 }
 
-/// Constants of one particle sub-step (ALGORITHM.md §0), in liquidfun's float operation order.
+/// Constants of one particle sub-step (docs/liquidfun-algorithm.md §0), in liquidfun's float operation order.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct StepConsts {
     pub dt: f32,

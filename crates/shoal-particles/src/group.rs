@@ -1,4 +1,4 @@
-//! Particle groups: liquidfun's lattice fill of a shape (ALGORITHM.md §8).
+//! Particle groups: liquidfun's lattice fill of a shape (docs/liquidfun-algorithm.md §8).
 
 use crate::config::PARTICLE_STRIDE;
 use crate::error::{check_finite, check_finite_vec, check_non_negative, invalid};
@@ -105,7 +105,7 @@ mod tests {
 
     #[test]
     fn box_lattice_is_aligned_to_the_stride_in_the_local_frame() {
-        // ALGORITHM.md §8: SetAsBox(10, 10) gives 107 x 107 points at ±9.9375 (0.0625 m in
+        // docs/liquidfun-algorithm.md §8: SetAsBox(10, 10) gives 107 x 107 points at ±9.9375 (0.0625 m in
         // from the faces); SetAsBox(3, 3) gives 33 x 33 with points on the faces.
         let big = points(&ParticleGroupDef::new(
             PolygonShape::new_box(10.0, 10.0).unwrap(),

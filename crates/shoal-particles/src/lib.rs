@@ -3,7 +3,7 @@
 //! Plain water only (no viscous, elastic, tensile or powder particles): every sub-step runs
 //! liquidfun's stages in its order — neighbour contacts, body contacts, weights, pending force,
 //! gravity, pressure, damping, velocity limit, anti-tunnelling collision, integration
-//! (`reference/liquidfun/ALGORITHM.md` §2). Bodies are seen through a [`FluidBodies`] snapshot
+//! (docs/liquidfun-algorithm.md §2). Bodies are seen through a [`FluidBodies`] snapshot
 //! whose velocities the step updates as liquidfun's `ApplyLinearImpulse` would; the caller
 //! writes them back (particles never step bodies). [`rigid_coupling`] does this for a
 //! `shoal_rigid::World`, inside its step where liquidfun runs the particles.

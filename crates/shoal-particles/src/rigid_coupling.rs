@@ -1,7 +1,7 @@
 //! Coupling a [`ParticleSystem`] to a `shoal_rigid::World` the way liquidfun couples a
 //! `b2ParticleSystem` to its `b2World`: the particle solve runs inside the world step, after
 //! the narrow phase and before the island solve, against the bodies' end-of-previous-step
-//! transforms, and its impulses go straight into body velocities (ALGORITHM.md §1).
+//! transforms, and its impulses go straight into body velocities (docs/liquidfun-algorithm.md §1).
 
 use crate::bodies::{FluidBodies, FluidBodyDesc};
 use crate::coupling::particle_bounds;

@@ -1,4 +1,4 @@
-//! Standard scenes of the reference traces and benchmarks (BASELINE.md), built without a rigid
+//! Standard scenes of the reference traces and benchmarks (tests/data/liquidfun/README.md), built without a rigid
 //! world: walls are a static [`FluidBodies`] entry.
 
 use crate::bodies::{FluidBodies, FluidBodyDesc};
@@ -7,7 +7,7 @@ use crate::{ParticleHandle, ParticleResult, ParticleSystem, ParticleSystemDef, S
 use glam::Vec2;
 use shoal_rigid::{PolygonShape, Transform};
 
-/// Thickness of the tank walls, m (BASELINE.md: 1 m thick polygon boxes).
+/// Thickness of the tank walls, m (tests/data/liquidfun/README.md: 1 m thick polygon boxes).
 pub const WALL_THICKNESS: f32 = 1.0;
 
 /// Pushes one static body at the origin with four `WALL_THICKNESS`-thick boxes just outside
@@ -42,7 +42,7 @@ pub fn paper_def(gravity: Vec2, mode: SolverMode) -> ParticleSystemDef {
     }
 }
 
-/// BASELINE.md's tank: a `side` × `side` square of water centred at the origin, filled by
+/// liquidfun's reference (tests/data/liquidfun/README.md) tank: a `side` × `side` square of water centred at the origin, filled by
 /// `groups` identical groups, inside static box walls; no gravity.
 pub fn tank(
     side: f32,
@@ -61,7 +61,7 @@ pub fn tank(
     Ok((system, bodies))
 }
 
-/// BASELINE.md's dam break: `SetAsBox(1, 1)` at (1, 1) in a 4 × 4 m walled box, gravity (0, −10).
+/// liquidfun's reference (tests/data/liquidfun/README.md) dam break: `SetAsBox(1, 1)` at (1, 1) in a 4 × 4 m walled box, gravity (0, −10).
 /// Also returns the handles in liquidfun's index order.
 pub fn dam_break(
     mode: SolverMode,

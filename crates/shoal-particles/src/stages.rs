@@ -1,4 +1,4 @@
-//! The velocity stages of one sub-step for plain water, in liquidfun's order (ALGORITHM.md §2,
+//! The velocity stages of one sub-step for plain water, in liquidfun's order (docs/liquidfun-algorithm.md §2,
 //! §4, §6): weights, pending force, gravity, pressure, damping, velocity limit, integration.
 
 use crate::bodies::{FluidBody, FluidFixture};

@@ -1,7 +1,7 @@
 //! How the fluid's per-step rules depend on the time step.
 //!
 //! liquidfun builds pressure, damping and the velocity limit from the sub-step
-//! (ALGORITHM.md §0): the pressure kick of a pair is `pressureStrength · (d/dt) · w_ab ·
+//! (docs/liquidfun-algorithm.md §0): the pressure kick of a pair is `pressureStrength · (d/dt) · w_ab ·
 //! [(w_a − 1)⁺ + (w_b − 1)⁺]` — a velocity change *per step* that does not shrink with `dt` —,
 //! the linear damping removes the fraction `dampingStrength · w` of the approach velocity per
 //! step, and the speed is capped at `d/dt`. Halving `dt` therefore doubles the fluid's

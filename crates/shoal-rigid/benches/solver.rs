@@ -1,6 +1,6 @@
 //! World step cost: (a) Box2D's testbed pyramid of 20 rows (210 boxes) kept awake, 60 Hz, 8/3
 //! iterations; (b) a chain of 100 boxes hanging from revolute joints, 60 Hz, 8/3; (c) the
-//! triangular swimmer rig of SPEC.md §3 (3 nodes, 6 scales, 3 distance springs, 6 revolute and
+//! triangular swimmer rig of docs/model.md §3 (3 nodes, 6 scales, 3 distance springs, 6 revolute and
 //! 3 prismatic joints), 1 ms, 1/1 iterations, with the pacemaker driving both actuated sides.
 //! One criterion iteration is one `World::step` of an already running scene.
 
@@ -72,7 +72,7 @@ fn chain(links: usize) -> World {
     world
 }
 
-/// The triangular swimmer of SPEC.md §3 at the origin, heading +x. Returns the world and the
+/// The triangular swimmer of docs/model.md §3 at the origin, heading +x. Returns the world and the
 /// left and right (actuated) distance joints.
 fn swimmer() -> (World, JointHandle, JointHandle) {
     let mut world = World::new(Vec2::ZERO);

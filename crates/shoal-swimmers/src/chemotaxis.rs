@@ -1,4 +1,4 @@
-//! The paper's sensor-driven controllers, Swimmers A, B and C (SPEC.md §3).
+//! The paper's sensor-driven controllers, Swimmers A, B and C (docs/model.md §3).
 
 use crate::pacemaker::SideDrive;
 use serde::{Deserialize, Serialize};

@@ -1,4 +1,4 @@
-//! The jet-propelled swimmer (SPEC.md §4): three slender isosceles triangles hinged at a common
+//! The jet-propelled swimmer (docs/model.md §4): three slender isosceles triangles hinged at a common
 //! apex (the nose), whose gaps form a left and a right chamber open at the back. Closing a
 //! chamber expels its water; small circles ride on every triangle vertex.
 
@@ -242,7 +242,7 @@ impl JetSwimmerDef {
 }
 
 /// Reference chamber opening `alpha = amplitude_fraction * alpha_r * sin(angular_frequency * t)`
-/// (SPEC.md §4: 0.9 and 45 rad/s), and a PI speed controller per chamber that drives the hinge
+/// (docs/model.md §4: 0.9 and 45 rad/s), and a PI speed controller per chamber that drives the hinge
 /// motor so the joint angle tracks it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -55,7 +55,7 @@ impl StrokeShape {
 
 /// Rest lengths of the two actuated sides: `rest = base + A * shape(omega * t + phi)`.
 ///
-/// The paper prints `base + A + sin(...)`; SPEC.md reads it as `A * sin(...)`.
+/// The paper prints `base + A + sin(...)`; docs/model.md reads it as `A * sin(...)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Pacemaker {

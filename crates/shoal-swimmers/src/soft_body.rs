@@ -1,4 +1,4 @@
-//! Pseudo-soft bodies from any triangulated structure (SPEC.md §3): a node at every vertex, a
+//! Pseudo-soft bodies from any triangulated structure (docs/model.md §3): a node at every vertex, a
 //! damped spring along every edge, and a skin of two overlapping sliding scales on every exterior
 //! edge (a revolute joint at each node, a prismatic joint between the pair), so sides change
 //! length while the faces stay flat.
@@ -35,7 +35,7 @@ pub struct EdgeDef {
     pub spring: EdgeSpring,
 }
 
-/// Geometry and mass of a skin scale (SPEC.md §3 defaults).
+/// Geometry and mass of a skin scale (docs/model.md §3 defaults).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ScaleDef {

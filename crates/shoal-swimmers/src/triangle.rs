@@ -1,4 +1,4 @@
-//! The paper's triangular swimmer (SPEC.md §3): an equilateral pseudo-soft triangle whose left
+//! The paper's triangular swimmer (docs/model.md §3): an equilateral pseudo-soft triangle whose left
 //! and right sides are actuated springs and whose back side is passive.
 
 use crate::chemotaxis::SensorReading;

@@ -12,16 +12,14 @@ use crate::solver_data::{Position, SolverBody, SolverData, TimeStep, Velocity};
 
 use super::{Joint, JointDef};
 
-/// Reads a liquidfun reference trace (`shared/reference/liquidfun/<name>`, found beside an
-/// ancestor of this crate or under `$SHOAL_SHARED`): column names and numeric rows.
+/// Reads a liquidfun reference trace (`tests/data/liquidfun/<name>` of the repository, or under
+/// `$SHOAL_SHARED/reference/liquidfun` if that is set): column names and numeric rows.
 pub(crate) fn read_trace(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let dir = match std::env::var("SHOAL_SHARED") {
         Ok(d) => std::path::PathBuf::from(d).join("reference/liquidfun"),
-        Err(_) => std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .ancestors()
-            .map(|a| a.join("shared/reference/liquidfun"))
-            .find(|c| c.is_dir())
-            .expect("shared/reference/liquidfun not found beside any ancestor (set SHOAL_SHARED)"),
+        Err(_) => {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/liquidfun")
+        }
     };
     let text = std::fs::read_to_string(dir.join(name)).expect("reference trace readable");
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
