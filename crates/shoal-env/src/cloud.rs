@@ -23,15 +23,11 @@ pub struct ParticleCloudDef {
     pub side: Option<f32>,
     /// Margin of the confining square beyond the swimmer on each side, body lengths (0.25).
     /// The weakly held water, created over `creation_area_ratio` times the square, spreads
-    /// past it: with the triangle its edge settles about 2.9 m from the centre, 0.9–1.1 body
-    /// lengths beyond the faces (the swimmer's influence on the water falls to almost nil at
-    /// about 1.5, docs/model.md §2). It holds about 1,040 particles, a twenty-second of the 20 m
-    /// tank's. Until the third session the default was 0.33 (a 3.5 m square, 1,440
-    /// particles, the edge 1.0–1.3 body lengths beyond the faces); over the paper's 40 starts
-    /// Swimmer B's chemotaxis is the same at both (40/40 reach the source and end within
-    /// 1.5 m of it; median final distance 0.63 m at 0.25, 0.69 m at 0.33), and 0.25 is 28 %
-    /// cheaper. What the smaller cloud costs in the open-loop gaits, and the other sizes, are
-    /// in docs/accuracy.md.
+    /// past it: with the triangle its edge settles about 0.9–1.1 body lengths beyond the faces
+    /// (the swimmer's influence on the water falls to almost nil at about 1.5, docs/model.md
+    /// §2). It holds about 1,040 particles, a twenty-second of the 20 m tank's. 0.25 is the
+    /// smallest margin measured that keeps Swimmer B's chemotaxis (docs/reproduction.md); what
+    /// it costs in the open-loop gaits, and the other sizes, are in docs/accuracy.md.
     pub reach_body_lengths: f32,
     /// Area the water is created over, as a multiple of the confining square's area (2: the
     /// paper confines the cloud to about half the area it is created in, to raise pressure).
@@ -41,11 +37,9 @@ pub struct ParticleCloudDef {
     /// Inward acceleration per metre a particle is beyond the boundary, 1/s² (applied per
     /// axis, only outside). "Weak" is relative to liquidfun's pressure, whose acceleration is
     /// about `pressure_strength · d / dt²` ≈ 12 500 m/s² per unit of excess weight at the
-    /// paper's settings: 1000 1/s² cannot compress the water (the cloud settles with a halo
-    /// reaching 2.6 m beyond the edge, its bulk at about the size it was created), but holds
-    /// it: measured with a swimmer that does not stroke, 300 1/s² loses 4 % of the particles
-    /// past the stray margin in 1.5 s and 20 1/s² loses 22 %, and in neither does the
-    /// synchronous gait travel (0.01 m/s: the water is too thin to push on).
+    /// paper's settings: 1000 1/s² cannot compress the water (its bulk stays at about the
+    /// size it was created, with a halo beyond the edge), but holds it; much weaker springs
+    /// lose particles past the stray margin and leave the water too thin to push on.
     pub restoring_stiffness: f32,
     /// Largest inward restoring acceleration of the spring part, m/s² (bounds the push on far
     /// strays).
@@ -54,12 +48,11 @@ pub struct ParticleCloudDef {
     /// holding the water together adds no momentum to it (`false`, the paper's plain spring).
     /// The spring acts in the frame of the square, which moves with the swimmer, so water
     /// left behind at the trailing edge is pulled along and drags the cloud with the swimmer
-    /// (the positive feedback of docs/model.md §2): with one exchange a step Swimmer C in the 3.5 m
-    /// cloud (0.33 body lengths) ended a median 690 m from the source after 90 s (7.7 m/s). Taking the push back
-    /// is no cure: swimmer and cloud then form a closed system whose centre of mass cannot
-    /// move, the 0.25 kg of water cannot take up the 4.5 kg swimmer's momentum, and the
-    /// synchronous gait stalls after 0.6 m (measured with `cloud_probe`). The open water the
-    /// cloud stands for must be able to absorb momentum; the mobile tank's walls do.
+    /// (the positive feedback of docs/model.md §2; Swimmer C's runaway in docs/reproduction.md).
+    /// Taking the push back is no cure: swimmer and cloud then form a closed system whose
+    /// centre of mass cannot move, the 0.25 kg of water cannot take up the 4.5 kg swimmer's
+    /// momentum, and the swimmer stalls. The open water the cloud stands for must be able to
+    /// absorb momentum; the mobile tank's walls do.
     pub momentum_neutral_restoring: bool,
     /// Damping rate of the outward velocity of particles beyond the boundary, 1/s (inward
     /// motion is left alone, so injected particles drift in freely). Without it the spray of
@@ -68,9 +61,8 @@ pub struct ParticleCloudDef {
     /// Particles deleted at random and re-created in front each step (1 in the paper). The
     /// injection shifts the cloud's centroid forward without moving water, which cancels the
     /// positive feedback of the moving boundary dragging the water along with the swimmer; at
-    /// the paper's 1 a step it cancels only part of it here (measured with the synchronous
-    /// gait: mean water velocity 1.1 m/s after 3 s, the swimmer still accelerating), at 2 a
-    /// step the mean water velocity stays near 0 and the swimmer travels at 0.44 m/s (mean over the first 3 s of the gait).
+    /// the paper's 1 a step it cancels only part of it here, at 2 a step it holds the water
+    /// nearly still (docs/reproduction.md, Swimmer C).
     pub exchanges_per_step: u32,
     /// How far outside the boundary new particles are created, m.
     pub injection_offset: f32,

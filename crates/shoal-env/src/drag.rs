@@ -20,11 +20,8 @@ pub struct DragDef {
     /// Rigid sub-steps per simulation step (8). The drag is explicit and the paper's rigid
     /// solve has one iteration; at 1 ms the jet swimmer's 3 m arms sweep water at up to 30 m/s
     /// and their drag impulse per step is comparable with their momentum, which one iteration
-    /// cannot resolve. Measured (`examples/jet_swimmer`, docs/reproduction.md): at one step per
-    /// ms the jet's symmetric stroke travels at 0.67 m/s and the fast close at 0.64 (wrong
-    /// order); sub-stepped to 0.125 ms both are within 1 % of their values at 0.0625 ms (0.54
-    /// and 1.15 m/s). The triangular swimmer is converged at 1 ms either way (within 5 %).
-    /// The controller still runs once per simulation step.
+    /// cannot resolve. 8 sub-steps converge the jet's strokes (docs/reproduction.md, the jet
+    /// under drag). The controller still runs once per simulation step.
     pub substeps: u32,
 }
 

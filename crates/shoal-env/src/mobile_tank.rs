@@ -46,11 +46,10 @@ pub struct MobileTankDef {
     /// Identical overlapping water groups filling the interior (2, as in the tank).
     pub groups: u32,
     /// Time constant of the tank centre's first-order follow of the swimmer's centre, s.
-    /// Several stroke periods, so the walls follow travel, not the stroke's wobble. Measured
-    /// in an 8.4 m tank, the synchronous gait's mean speed over 3 s: 0.13 m/s at 0.25 s,
-    /// 0.22 m/s at 2 s, 0.89 m/s at 1000 s (walls nearly still; a static tank gives 0.80):
-    /// much of what the swimmer gains in a closed tank comes from the flow it builds up
-    /// against the fixed walls, which the moving tank does not keep.
+    /// Several stroke periods, so the walls follow travel, not the stroke's wobble. A longer
+    /// one lets the triangle swim faster: much of what it gains in a closed tank comes from the
+    /// flow it builds up against the fixed walls, which a moving tank does not keep
+    /// (docs/reproduction.md, Fig. 13).
     pub follow_time_constant: f32,
     /// Largest distance the tank moves in one step, m (50 mm: 50 m/s, far above any swimmer's
     /// speed). The wrap is exact for any move shorter than the wall thickness: particles the

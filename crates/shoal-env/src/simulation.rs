@@ -132,8 +132,8 @@ impl Simulation {
     /// against the bodies as they stand, its impulses going into body velocities; the rigid
     /// solve.
     ///
-    /// Called from outside rayon's pool, each call enters the pool once (a thread hand-off:
-    /// about a fifth of a 1,400-particle cloud's step, measured with `cloud_probe`). For many
+    /// Called from outside rayon's pool, each call enters the pool once (a thread hand-off,
+    /// costly beside a small cloud's step). For many
     /// steps use [`run`](Self::run) or [`run_recorded`](crate::run_recorded), which enter
     /// it once for all of them, or call `step` from inside `pool.install`.
     pub fn step(&mut self) -> EnvResult<()> {

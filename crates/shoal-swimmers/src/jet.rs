@@ -32,13 +32,9 @@ pub struct JetSwimmerDef {
     /// Density of the vertex circles, kg/m² (0.01: about 2e-5 kg each).
     pub vertex_density: f32,
     /// Largest torque of each chamber motor, N m (500; the paper does not give it). It sets
-    /// how hard the chambers can squeeze the water. Measured in the 20 m tank over the first
-    /// 2 s of strokes (`cloud_probe --env tank --swimmer jet-both --torque T`): at 100 N m the
-    /// water holds the chambers nearly shut; at 300 they reach 65-80 % of the reference
-    /// opening and the swimmer goes straight at 1.9 m/s; at 500 they track it (to +17 % on
-    /// opening) and it goes straight at 4 m/s with particles under 80 m/s; from 1000 up the
-    /// closing chambers crush water between their walls, particles reach liquidfun's
-    /// 250 m/s velocity limit, some leave the tank through its walls, and the swimmer tumbles.
+    /// how hard the chambers can squeeze the water: much weaker motors cannot open the
+    /// chambers against it, much stronger ones crush water between the chamber walls to
+    /// liquidfun's velocity limit (docs/reproduction.md, the jet swimmer).
     pub max_motor_torque: f32,
     /// Negative collision group of all the swimmer's fixtures.
     pub collision_group: i16,
