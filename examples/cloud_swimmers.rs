@@ -46,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &format!("Swimmer {} in the particle cloud", x.to_uppercase()),
             &png,
         )?;
-        // The bar: 38 of 40 (95 %) of the runs, scaled to the runs made.
+        // The bar: 38 of 40 (95 %) of the runs, scaled to the runs made.
         let mut check = |what: &str, got: usize| {
             let need = (0.95 * o.runs as f64).ceil() as usize;
             let verdict = if got >= need { "met" } else { "NOT MET" };

@@ -41,7 +41,7 @@ const STARTS: [(Vec2, f32); 2] = [(Vec2::new(-3.5, 0.5), 2.5), (Vec2::new(1.0, 3
 fn swimmer_a_approaches_the_source() {
     for (c, h) in STARTS {
         let s = run(Chemotaxis::SwimmerA, c, h, 10.0);
-        // "Reaches the source": within 1.5 m at some point (the paper's criterion, issue 5).
+        // "Reaches the source": within 1.5 m at some point (the paper's criterion).
         assert!(
             s.min_distance_to_source < 1.5,
             "closest {}",

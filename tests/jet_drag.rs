@@ -1,4 +1,4 @@
-//! The jet swimmer under Sfakiotakis–Tsakiris drag (issue: swimmers in water). The paper says a
+//! The jet swimmer under Sfakiotakis–Tsakiris drag. The paper says a
 //! symmetric stroke cannot travel there and a faster close than open does. What the drag model
 //! gives with the paper's masses (0.47 kg triangles): both strokes travel, the fast close about
 //! twice as fast, and both travels are inertial — they vanish as the masses do, as Purcell's

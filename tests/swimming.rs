@@ -1,4 +1,4 @@
-//! The paper's motion-analysis behaviours, in short CI-sized runs (issue: swimmers in water).
+//! The paper's motion-analysis behaviours, in short CI-sized runs.
 //! Every run starts with the paper's 0.7 s unactuated settling; tolerances are stated per test.
 
 use glam::Vec2;
