@@ -255,8 +255,8 @@ fn the_wall_kick_is_the_rigid_contact() {
             "{mode:?}: fluid impulse {fluid_max} N s in a step"
         );
         assert!(
-            rigid_max > 3.0,
-            "{mode:?}: rigid impulse {rigid_max} N s in a step"
+            rigid_max > 10.0 * fluid_max,
+            "{mode:?}: rigid impulse {rigid_max} N s against the fluid's {fluid_max} N s"
         );
     }
 }
