@@ -51,7 +51,7 @@ fn wall_run(
     let mut sim = Simulation::new(spec, center, heading, env, source, settings).unwrap();
     let along = Vec2::from_angle(heading);
     let (mut peak, mut far, mut rebound) = (0.0f32, f32::MIN, 0.0f32);
-    let mut trail = vec![sim.pose().center; WINDOW];
+    let mut trail = [sim.pose().center; WINDOW];
     let samples = (seconds / 0.01).round() as usize;
     for i in 0..samples {
         sim.run(10).unwrap();
