@@ -49,7 +49,7 @@ fn main() {
         let mut g = c.benchmark_group("cloud_vs_tank");
         for (name, build) in ENVIRONMENTS {
             let mut sim = pool.install(|| warmed_swimmer_b(build()));
-            particles.push(sim.environment.fluid().map_or(0, |f| f.live_count()));
+            particles.push(sim.environment().fluid().map_or(0, |f| f.live_count()));
             g.bench_function(format!("{name}/{BLOCK}_steps"), |b| {
                 b.iter_custom(|iters| {
                     pool.install(|| time_blocks(&mut sim, iters, BLOCK, &tally, name))

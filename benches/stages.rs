@@ -38,14 +38,11 @@ const STAGES: [(&str, Read); 6] = [
 
 /// Runs `steps` profiled steps; returns the wall time and the stage times.
 fn profiled(sim: &mut Simulation, steps: u64) -> (f64, StageTimes) {
-    sim.environment
-        .fluid_mut()
-        .expect("fluid")
-        .set_profiling(true);
+    sim.set_profiling(true);
     let t = Instant::now();
     sim.run(steps).expect("step");
     let wall = t.elapsed().as_secs_f64();
-    let times = sim.environment.fluid().and_then(|f| f.stage_times());
+    let times = sim.environment().fluid().and_then(|f| f.stage_times());
     (wall, times.expect("profile"))
 }
 

@@ -10,8 +10,8 @@ use clap::{Parser, ValueEnum};
 use glam::Vec2;
 use shoal::env::run::wrap_angle;
 use shoal::env::{
-    Environment, MobileTank, MobileTankDef, NoFluid, ParticleCloud, ParticleCloudDef, Simulation,
-    StepSettings, SwimmerSpec, Tank, TankDef, TriangleControl,
+    DragDef, Environment, EnvironmentDef, MobileTankDef, ParticleCloudDef, Simulation,
+    StepSettings, SwimmerSpec, TankDef, TriangleControl,
 };
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
@@ -173,11 +173,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             },
         },
     };
-    let env: Box<dyn Environment> = match args.env {
-        Env::Tank => Box::new(Tank::new(TankDef {
+    let env = match args.env {
+        Env::Tank => EnvironmentDef::Tank(TankDef {
             side: args.side.unwrap_or(20.0),
             ..TankDef::default()
-        })?),
+        }),
         Env::Cloud => {
             let mut d = ParticleCloudDef {
                 side: args.side,
@@ -196,20 +196,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if let Some(c) = args.damping {
                 d.restoring_damping = c;
             }
-            Box::new(ParticleCloud::new(d)?)
+            EnvironmentDef::Cloud(d)
         }
-        Env::Mobile => Box::new(MobileTank::new(MobileTankDef {
+        Env::Mobile => EnvironmentDef::MobileTank(MobileTankDef {
             side: args.side,
             follow_time_constant: args
                 .follow
                 .unwrap_or(MobileTankDef::default().follow_time_constant),
             ..MobileTankDef::default()
-        })?),
-        Env::Drag => Box::new(shoal::env::DragEnvironment::new(Default::default())),
-        Env::None => Box::new(NoFluid),
+        }),
+        Env::Drag => EnvironmentDef::Drag(DragDef::default()),
+        Env::None => EnvironmentDef::NoFluid,
     };
     let settings = StepSettings::default();
-    let mut sim = Simulation::new(&spec, Vec2::ZERO, 0.0, env, Vec2::new(100.0, 0.0), settings)?;
+    let source = Vec2::new(100.0, 0.0);
+    let mut sim = Simulation::new(&spec, Vec2::ZERO, 0.0, env.build()?, source, settings)?;
     let steps = (args.duration / settings.dt as f64).round() as u64;
     let every = ((args.every / settings.dt as f64).round() as u64).max(1);
     let start_step = (0.7 / settings.dt as f64).round() as u64;
@@ -230,8 +231,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             counted += 1;
         }
         if i > start_step {
-            if let shoal::env::Swimmer::Jet { swimmer, .. } = &sim.swimmer {
-                let o = swimmer.chamber_openings(&sim.world);
+            if let shoal::env::Swimmer::Jet { swimmer, .. } = sim.swimmer() {
+                let o = swimmer.chamber_openings(sim.world());
                 for k in 0..2 {
                     opening_range[k].0 = opening_range[k].0.min(o[k]);
                     opening_range[k].1 = opening_range[k].1.max(o[k]);
@@ -248,12 +249,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             clock_start = std::time::Instant::now();
         }
         if i % every == 0 || i == steps {
-            let (lo, hi, mean) = spread(sim.environment.as_ref(), pose.center);
-            let r = radii(sim.environment.as_ref(), pose.center, &mut buf);
-            let vbar = sim.environment.fluid().map_or(Vec2::ZERO, |f| {
+            let (lo, hi, mean) = spread(sim.environment(), pose.center);
+            let r = radii(sim.environment(), pose.center, &mut buf);
+            let vbar = sim.environment().fluid().map_or(Vec2::ZERO, |f| {
                 f.velocities().iter().copied().sum::<Vec2>() / f.len().max(1) as f32
             });
-            let vmax = sim.environment.fluid().map_or(0.0, |f| {
+            let vmax = sim.environment().fluid().map_or(0.0, |f| {
                 f.velocities()
                     .iter()
                     .map(|v| v.length())

@@ -11,7 +11,8 @@
 
 use clap::Parser;
 use shoal::env::SwimmerSpec;
-use shoal::experiments::{run_gait_table, EnvChoice, GaitResult};
+use shoal::env::{EnvironmentDef, MobileTankDef, ParticleCloudDef};
+use shoal::experiments::{run_gait_table, tank, GaitResult};
 use shoal::render::figures::Run;
 use shoal::sets::{plot_runs, read_csv_path};
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
@@ -47,30 +48,33 @@ fn find<'a>(results: &'a [GaitResult], name: &str) -> Option<&'a GaitResult> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let envs = [
-        ("tank", EnvChoice::Tank(20.0)),
-        ("cloud", EnvChoice::Cloud),
-        ("mobile_tank", EnvChoice::MobileTank),
+        ("tank", tank(20.0)),
+        ("cloud", EnvironmentDef::Cloud(ParticleCloudDef::default())),
+        (
+            "mobile_tank",
+            EnvironmentDef::MobileTank(MobileTankDef::default()),
+        ),
     ];
     let strokes = [
         ("straight", JetStroke::Both),
         ("right_chamber", JetStroke::RightOnly),
         ("left_chamber", JetStroke::LeftOnly),
     ];
-    let names: Vec<(String, JetStroke, EnvChoice)> = envs
+    let names: Vec<(String, JetStroke, EnvironmentDef)> = envs
         .iter()
-        .flat_map(|&(e, env)| {
+        .flat_map(|(e, env)| {
             strokes
                 .iter()
-                .map(move |&(s, stroke)| (format!("{s}_{e}"), stroke, env))
+                .map(move |&(s, stroke)| (format!("{s}_{e}"), stroke, env.clone()))
         })
         .collect();
     let runs = names
         .iter()
-        .map(|(name, stroke, env)| (name.as_str(), jet(*stroke), *env))
+        .map(|(name, stroke, env)| (name.as_str(), jet(*stroke), env.clone()))
         .collect();
     let results = run_gait_table(runs, args.duration, &args.out)?;
     let mut notes = String::from("\n");
-    for (e, _) in envs {
+    for (e, _) in &envs {
         let paths = strokes
             .iter()
             .map(|(s, _)| {
@@ -96,7 +100,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             speed(&format!("straight_{e}")) / speed("straight_tank")
         );
     }
-    for (e, _) in envs {
+    for (e, _) in &envs {
         let rate =
             |s: &str| find(&results, &format!("{s}_{e}")).map_or(f32::NAN, |r| r.turning_rate);
         notes += &format!(

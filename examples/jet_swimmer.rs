@@ -7,7 +7,8 @@
 
 use clap::Parser;
 use shoal::env::SwimmerSpec;
-use shoal::experiments::{run_gait_table, EnvChoice};
+use shoal::env::{DragDef, EnvironmentDef};
+use shoal::experiments::{run_gait_table, tank};
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::StrokeShape;
 use std::path::PathBuf;
@@ -64,7 +65,7 @@ fn jet(stroke: JetStroke, shape: StrokeShape, torque: Option<f32>, mass_scale: f
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
-    let tank = EnvChoice::Tank(args.side);
+    let in_tank = || tank(args.side);
     let sine = StrokeShape::Sine;
     // The opening follows shape(45 t): the falling half closes the chambers. A contraction
     // fraction of 0.25 closes three times faster than it opens.
@@ -74,23 +75,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let jet_drag = |stroke, shape| jet(stroke, shape, Some(args.drag_torque), args.mass_scale);
     let jet = |stroke, shape| jet(stroke, shape, args.torque, args.mass_scale);
     let mut runs = vec![
-        ("straight_tank", jet(JetStroke::Both, sine), tank),
-        ("right_chamber_tank", jet(JetStroke::RightOnly, sine), tank),
-        ("left_chamber_tank", jet(JetStroke::LeftOnly, sine), tank),
+        ("straight_tank", jet(JetStroke::Both, sine), in_tank()),
+        (
+            "right_chamber_tank",
+            jet(JetStroke::RightOnly, sine),
+            in_tank(),
+        ),
+        (
+            "left_chamber_tank",
+            jet(JetStroke::LeftOnly, sine),
+            in_tank(),
+        ),
         (
             "straight_drag",
             jet_drag(JetStroke::Both, sine),
-            EnvChoice::Drag,
+            EnvironmentDef::Drag(DragDef::default()),
         ),
         (
             "right_chamber_drag",
             jet_drag(JetStroke::RightOnly, sine),
-            EnvChoice::Drag,
+            EnvironmentDef::Drag(DragDef::default()),
         ),
         (
             "fast_close_drag",
             jet_drag(JetStroke::Both, fast_close),
-            EnvChoice::Drag,
+            EnvironmentDef::Drag(DragDef::default()),
         ),
     ];
     if let Some(only) = &args.only {

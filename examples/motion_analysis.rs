@@ -6,7 +6,8 @@
 //! `cargo run --release --example motion_analysis -- [--duration 10] [--out out/motion_analysis] [--side 20]`
 
 use clap::Parser;
-use shoal::experiments::{open_loop_gait, run_gait_table, EnvChoice};
+use shoal::env::{DragDef, EnvironmentDef, ParticleCloudDef};
+use shoal::experiments::{open_loop_gait, run_gait_table, tank};
 use shoal::swimmers::StrokeShape;
 use std::f32::consts::{FRAC_PI_2, PI, TAU};
 use std::path::PathBuf;
@@ -32,64 +33,70 @@ struct Args {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
-    let tank = EnvChoice::Tank(args.side);
+    let in_tank = || tank(args.side);
+    let cloud = || EnvironmentDef::Cloud(ParticleCloudDef::default());
+    let drag = || EnvironmentDef::Drag(DragDef::default());
     let sine = StrokeShape::Sine;
     let mut runs = vec![
         (
             "forward_14hz_tank",
             open_loop_gait(0.0, 0.0, 90.0, sine),
-            tank,
+            in_tank(),
         ),
         (
             "forward_1hz_tank",
             open_loop_gait(0.0, 0.0, TAU, sine),
-            tank,
+            in_tank(),
         ),
         (
             "forward_14hz_no_fluid",
             open_loop_gait(0.0, 0.0, 90.0, sine),
-            EnvChoice::NoFluid,
+            EnvironmentDef::NoFluid,
         ),
-        ("anti_phase_tank", open_loop_gait(0.0, PI, 90.0, sine), tank),
+        (
+            "anti_phase_tank",
+            open_loop_gait(0.0, PI, 90.0, sine),
+            in_tank(),
+        ),
         (
             "right_leads_tank",
             open_loop_gait(0.0, FRAC_PI_2, 90.0, sine),
-            tank,
+            in_tank(),
         ),
         (
             "left_leads_tank",
             open_loop_gait(FRAC_PI_2, 0.0, 90.0, sine),
-            tank,
+            in_tank(),
         ),
         (
             "forward_14hz_cloud",
             open_loop_gait(0.0, 0.0, 90.0, sine),
-            EnvChoice::Cloud,
+            cloud(),
         ),
         (
             "right_leads_cloud",
             open_loop_gait(0.0, FRAC_PI_2, 90.0, sine),
-            EnvChoice::Cloud,
+            cloud(),
         ),
         (
             "left_leads_cloud",
             open_loop_gait(FRAC_PI_2, 0.0, 90.0, sine),
-            EnvChoice::Cloud,
+            cloud(),
         ),
         (
             "right_leads_no_fluid",
             open_loop_gait(0.0, FRAC_PI_2, 90.0, sine),
-            EnvChoice::NoFluid,
+            EnvironmentDef::NoFluid,
         ),
         (
             "left_leads_no_fluid",
             open_loop_gait(FRAC_PI_2, 0.0, 90.0, sine),
-            EnvChoice::NoFluid,
+            EnvironmentDef::NoFluid,
         ),
         (
             "symmetric_drag",
             open_loop_gait(0.0, 0.0, 90.0, sine),
-            EnvChoice::Drag,
+            drag(),
         ),
         (
             "slow_contraction_drag",
@@ -101,7 +108,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     contraction_fraction: 0.75,
                 },
             ),
-            EnvChoice::Drag,
+            drag(),
         ),
         (
             "fast_contraction_drag",
@@ -113,7 +120,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     contraction_fraction: 0.25,
                 },
             ),
-            EnvChoice::Drag,
+            drag(),
         ),
     ];
     if let Some(only) = &args.only {

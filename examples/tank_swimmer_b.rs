@@ -1,5 +1,7 @@
 //! The main job: Swimmer B in the paper's 20 m tank of two overlapping water groups, from a
-//! seeded random start in the 16 m square centred on the source, for 90 s.
+//! seeded random start in the 16 m square centred on the source, for 90 s: the first run of
+//! `scenarios/tank_swimmer_b.ron`, with its seed, duration, tank side and sample interval
+//! replaced by the flags.
 //!
 //! `cargo run --release --example tank_swimmer_b -- [--duration 90] [--out out/tank_swimmer_b] [--seed 1]`
 //!
@@ -7,14 +9,13 @@
 //! distance to the source at the start and the end.
 
 use clap::Parser;
-use glam::Vec2;
 use indicatif::{ProgressBar, ProgressStyle};
-use rand::{Rng, SeedableRng};
-use shoal::env::{run_recorded, Recorder, Simulation, StepSettings, SwimmerSpec, Tank, TankDef};
+use shoal::env::{run_recorded, EnvironmentDef, Recorder, Scenario};
 use shoal::frames::FrameRecorder;
 use shoal::render::{ParticleColouring, RenderStyle};
-use shoal::swimmers::Chemotaxis;
 use std::path::PathBuf;
+
+const SCENARIO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/tank_swimmer_b.ron");
 
 #[derive(Parser, Debug)]
 struct Args {
@@ -49,37 +50,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads)
         .build_global()?;
-    let settings = StepSettings::default();
-    let source = Vec2::ZERO;
-    // The paper's starts: uniform in the 16 m square centred on the source, any heading.
-    let mut rng = rand_pcg::Pcg64::seed_from_u64(args.seed);
-    let center = source + Vec2::new(rng.gen_range(-8.0..8.0), rng.gen_range(-8.0..8.0));
-    let heading = rng.gen_range(-std::f32::consts::PI..std::f32::consts::PI);
-
-    let tank = Tank::new(TankDef {
-        side: args.side,
-        center: source,
-        ..TankDef::default()
-    })?;
-    let mut sim = Simulation::new(
-        &SwimmerSpec::chemotaxis(Chemotaxis::SwimmerB),
-        center,
-        heading,
-        Box::new(tank),
-        source,
-        settings,
-    )?;
+    let mut scenario = Scenario::load(SCENARIO)?;
+    scenario.seed = args.seed;
+    scenario.duration = args.duration;
+    scenario.record_interval = args.record_every;
+    if let EnvironmentDef::Tank(tank) = &mut scenario.environment {
+        tank.side = args.side;
+    }
+    let scenario = scenario.with_runs(1)?;
+    let start = scenario.starts()[0];
+    let mut sim = scenario.simulation(0)?;
     std::fs::create_dir_all(&args.out)?;
-    let every = ((args.record_every / settings.dt as f64).round() as u64).max(1);
-    let mut recorder = Recorder::new(every)?.with_csv(args.out.join("trajectory.csv"))?;
-    let steps = (args.duration / settings.dt as f64).round() as u64;
+    let mut recorder = Recorder::new(scenario.record_interval_steps())?
+        .with_csv(args.out.join("trajectory.csv"))?;
+    let steps = scenario.steps();
     println!(
         "Swimmer B, {} m tank ({} particles), start ({:.2}, {:.2}) heading {:.2} rad, {} s",
         args.side,
         sim.sample().particles,
-        center.x,
-        center.y,
-        heading,
+        start.center.x,
+        start.center.y,
+        start.heading,
         args.duration
     );
     let bar = ProgressBar::new(steps);

@@ -5,9 +5,8 @@ use glam::Vec2;
 use rayon::prelude::*;
 use shoal_env::TriangleControl;
 use shoal_env::{
-    run_recorded, DragDef, DragEnvironment, EnvResult, Environment, MobileTank, MobileTankDef,
-    NoFluid, ParticleCloud, ParticleCloudDef, Recorder, RunSummary, Simulation, StepSettings,
-    SwimmerSpec, Tank, TankDef,
+    run_recorded, EnvResult, EnvironmentDef, Recorder, RunSummary, Simulation, StepSettings,
+    SwimmerSpec, TankDef,
 };
 use shoal_swimmers::triangle::TriangleSwimmerDef;
 use shoal_swimmers::{Pacemaker, SideDrive, StrokeShape};
@@ -37,46 +36,23 @@ pub fn open_loop_gait(
     }
 }
 
-/// Which environment a run uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum EnvChoice {
-    /// Walled tank of this side, m, centred on the origin.
-    Tank(f32),
-    /// Sfakiotakis–Tsakiris drag.
-    Drag,
-    /// No fluid.
-    NoFluid,
-    /// The particle cloud at its defaults.
-    Cloud,
-    /// The mobile tank at its defaults.
-    MobileTank,
+/// A short label of `env` for tables ("tank 20 m", "drag", ...).
+pub fn env_label(env: &EnvironmentDef) -> String {
+    match env {
+        EnvironmentDef::Tank(d) => format!("tank {} m", d.side),
+        EnvironmentDef::Drag(_) => "drag".into(),
+        EnvironmentDef::NoFluid => "no fluid".into(),
+        EnvironmentDef::Cloud(_) => "cloud".into(),
+        EnvironmentDef::MobileTank(_) => "mobile tank".into(),
+    }
 }
 
-impl EnvChoice {
-    /// Builds the environment.
-    pub fn build(self) -> EnvResult<Box<dyn Environment>> {
-        Ok(match self {
-            EnvChoice::Tank(side) => Box::new(Tank::new(TankDef {
-                side,
-                ..TankDef::default()
-            })?),
-            EnvChoice::Drag => Box::new(DragEnvironment::new(DragDef::default())),
-            EnvChoice::NoFluid => Box::new(NoFluid),
-            EnvChoice::Cloud => Box::new(ParticleCloud::new(ParticleCloudDef::default())?),
-            EnvChoice::MobileTank => Box::new(MobileTank::new(MobileTankDef::default())?),
-        })
-    }
-
-    /// Short label.
-    pub fn label(self) -> String {
-        match self {
-            EnvChoice::Tank(side) => format!("tank {side} m"),
-            EnvChoice::Drag => "drag".into(),
-            EnvChoice::NoFluid => "no fluid".into(),
-            EnvChoice::Cloud => "cloud".into(),
-            EnvChoice::MobileTank => "mobile tank".into(),
-        }
-    }
+/// The paper's tank of side `side` (m) centred on the origin, other parameters at defaults.
+pub fn tank(side: f32) -> EnvironmentDef {
+    EnvironmentDef::Tank(TankDef {
+        side,
+        ..TankDef::default()
+    })
 }
 
 /// One named run of the motion analysis.
@@ -87,7 +63,7 @@ pub struct GaitRun {
     /// Swimmer and controller.
     pub spec: SwimmerSpec,
     /// Environment.
-    pub env: EnvChoice,
+    pub env: EnvironmentDef,
 }
 
 /// Result of a [`GaitRun`]: the summary and rates over the actuated part of the run.
@@ -104,45 +80,35 @@ pub struct GaitResult {
 }
 
 /// Runs `run` from the origin heading +x (source far away, so sensors play no part) for
-/// `duration` s, writing `out/NAME.csv`. Rates are taken over the time after `start_time` s.
+/// `duration` s at the default step settings, writing `out/NAME.csv`. Rates are taken over
+/// the time after `start_time` s (as [`gait_rates`]).
 pub fn run_gait(
     run: &GaitRun,
     duration: f64,
     start_time: f64,
     out: &Path,
 ) -> EnvResult<GaitResult> {
-    let settings = StepSettings::default();
-    let mut sim = Simulation::new(
+    let csv = out.join(format!("{}.csv", run.name));
+    let rates = gait_rates(
         &run.spec,
-        Vec2::ZERO,
-        0.0,
-        run.env.build()?,
-        Vec2::new(1.0e3, 0.0),
-        settings,
+        &run.env,
+        StepSettings::default(),
+        duration,
+        start_time,
+        Some(&csv),
     )?;
-    let mut recorder = Recorder::new(10)?.with_csv(out.join(format!("{}.csv", run.name)))?;
-    let steps = (duration / settings.dt as f64).round() as u64;
-    let summary = run_recorded(&mut sim, steps, &mut recorder, |_, _| {})?;
-    let active = (duration - start_time).max(settings.dt as f64) as f32;
-    let at_start = recorder
-        .samples()
-        .iter()
-        .find(|s| s.time >= start_time - 1e-9)
-        .copied()
-        .unwrap_or(recorder.samples()[0]);
-    let heading0 = Vec2::new(summary.start_heading.cos(), summary.start_heading.sin());
     Ok(GaitResult {
         run: run.clone(),
-        forward_speed: (summary.final_center - at_start.pose.center).dot(heading0) / active,
-        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
-        summary,
+        summary: rates.summary,
+        forward_speed: rates.forward_speed,
+        turning_rate: rates.turning_rate,
     })
 }
 
 /// Runs every `(name, spec, environment)` in parallel for `duration` s (rates after the 0.7 s
 /// start), prints the table and writes it to `out/table.md` beside the per-run CSVs.
 pub fn run_gait_table(
-    runs: Vec<(&str, SwimmerSpec, EnvChoice)>,
+    runs: Vec<(&str, SwimmerSpec, EnvironmentDef)>,
     duration: f64,
     out: &Path,
 ) -> Result<Vec<GaitResult>, Box<dyn std::error::Error>> {
@@ -178,7 +144,7 @@ pub fn gait_table(results: &[GaitResult]) -> String {
         s += &format!(
             "| {} | {} | {:.3} | {:.3} | {:.3} | {:.1} |\n",
             r.run.name,
-            r.run.env.label(),
+            env_label(&r.run.env),
             r.summary.displacement,
             r.forward_speed,
             r.turning_rate,
@@ -188,21 +154,43 @@ pub fn gait_table(results: &[GaitResult]) -> String {
     s
 }
 
+/// What [`gait_rates`] measures.
+#[derive(Clone, Debug)]
+pub struct GaitRates {
+    /// The run's summary.
+    pub summary: RunSummary,
+    /// Displacement along the initial heading over the actuated time, m/s.
+    pub forward_speed: f32,
+    /// Heading change over the actuated time, rad/s (left turns positive).
+    pub turning_rate: f32,
+}
+
 /// The rates of an open-loop gait in any environment and stepping: `spec` from the origin
-/// heading +x (source far away) in `environment` for `duration` s with `settings`; returns
-/// the summary, the forward speed along the initial heading (m/s) and the turning rate
-/// (rad/s, left positive), both over the time after `start_time` s (as [`run_gait`]).
+/// heading +x (source far away) in `environment` for `duration` s with `settings`, sampled
+/// every 10 ms (streamed to `csv` if given). The forward speed along the initial heading and
+/// the turning rate are taken from the first sample at or after `start_time` s to the end.
 pub fn gait_rates(
     spec: &SwimmerSpec,
-    environment: Box<dyn Environment>,
+    environment: &EnvironmentDef,
     settings: StepSettings,
     duration: f64,
     start_time: f64,
-) -> EnvResult<(RunSummary, f32, f32)> {
+    csv: Option<&Path>,
+) -> EnvResult<GaitRates> {
     let source = Vec2::new(1.0e3, 0.0);
-    let mut sim = Simulation::new(spec, Vec2::ZERO, 0.0, environment, source, settings)?;
+    let mut sim = Simulation::new(
+        spec,
+        Vec2::ZERO,
+        0.0,
+        environment.build()?,
+        source,
+        settings,
+    )?;
     let dt = settings.dt as f64;
     let mut recorder = Recorder::new(((0.01 / dt).round() as u64).max(1))?;
+    if let Some(path) = csv {
+        recorder = recorder.with_csv(path)?;
+    }
     let steps = (duration / dt).round() as u64;
     let summary = run_recorded(&mut sim, steps, &mut recorder, |_, _| {})?;
     let samples = recorder.samples();
@@ -213,7 +201,9 @@ pub fn gait_rates(
         .unwrap_or(samples[0]);
     let active = (duration - at_start.time).max(dt) as f32;
     let heading0 = Vec2::new(summary.start_heading.cos(), summary.start_heading.sin());
-    let forward = (summary.final_center - at_start.pose.center).dot(heading0) / active;
-    let turning = (summary.final_heading - at_start.pose.heading) / active;
-    Ok((summary, forward, turning))
+    Ok(GaitRates {
+        forward_speed: (summary.final_center - at_start.pose.center).dot(heading0) / active,
+        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
+        summary,
+    })
 }

@@ -20,11 +20,11 @@ const WALL: Rgba = Rgba::rgb(90, 90, 100);
 /// trails of the swimmer's centre (white) and front (grey), as in the paper's figures.
 pub fn frame_of(sim: &Simulation, center_trail: &[Vec2], front_trail: &[Vec2]) -> Frame {
     let mut frame = Frame {
-        source: Some(sim.source),
+        source: Some(sim.source()),
         time: sim.time() as f32,
         ..Frame::default()
     };
-    if let Some(fluid) = sim.environment.fluid() {
+    if let Some(fluid) = sim.environment().fluid() {
         frame.particles = ParticleLayer {
             positions: fluid.positions().to_vec(),
             velocities: fluid.velocities().to_vec(),
@@ -33,8 +33,8 @@ pub fn frame_of(sim: &Simulation, center_trail: &[Vec2], front_trail: &[Vec2]) -
             radius: fluid.def().radius,
         };
     }
-    for b in sim.world.bodies() {
-        let body = sim.world.body(b);
+    for b in sim.world().bodies() {
+        let body = sim.world().body(b);
         let xf = body.transform();
         let colour = if body.body_type() == BodyType::Static {
             WALL
@@ -42,7 +42,7 @@ pub fn frame_of(sim: &Simulation, center_trail: &[Vec2], front_trail: &[Vec2]) -
             BODY
         };
         for &f in body.fixtures() {
-            match sim.world.fixture(f).shape() {
+            match sim.world().fixture(f).shape() {
                 Shape::Polygon(p) => frame.polygons.push(Polygon {
                     vertices: p.vertices().iter().map(|&v| xf.apply(v)).collect(),
                     fill: colour,
@@ -147,7 +147,7 @@ impl FrameRecorder {
             self.fronts.push(pose.front);
         }
         // Half a step of slack: times are counted in f32 steps and must not fall off the ends.
-        let (t, slack) = (sim.time(), 0.5 * sim.settings.dt as f64);
+        let (t, slack) = (sim.time(), 0.5 * sim.settings().dt as f64);
         if !sim.steps().is_multiple_of(self.every)
             || t < self.window.0 - slack
             || t > self.window.1 + slack
@@ -214,7 +214,7 @@ pub fn render_scenario(
     };
     let mut frames = FrameRecorder::new(out, opt.every, opt.view_m, opt.pixels, style, opt.gif)?;
     frames.set_window(opt.from, opt.to);
-    let steps = (opt.to.min(scenario.duration) / sim.settings.dt as f64).round() as u64;
+    let steps = (opt.to.min(scenario.duration) / sim.settings().dt as f64).round() as u64;
     for _ in 0..steps {
         sim.step()?;
         frames.observe(&sim)?;
@@ -222,7 +222,7 @@ pub fn render_scenario(
     let n = frames.frames_written();
     frames.finish()?;
     if opt.mp4 && n > 0 {
-        let fps = 1.0 / (opt.every as f32 * sim.settings.dt);
+        let fps = 1.0 / (opt.every as f32 * sim.settings().dt);
         shoal_render::encode_mp4_with_ffmpeg(out, fps, out.join("animation.mp4"))?;
     }
     Ok(n)

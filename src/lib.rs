@@ -10,4 +10,6 @@ pub use shoal_swimmers as swimmers;
 
 pub mod experiments;
 pub mod frames;
+mod progress;
 pub mod sets;
+pub mod sweep;

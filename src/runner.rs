@@ -8,7 +8,7 @@
 //! a folder holding a different scenario is refused.
 
 use crate::env::{run_recorded, Recorder, RunSummary, Scenario, ScenarioError, Start};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crate::progress::Progress;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -99,7 +99,7 @@ pub struct SetOptions {
     /// Worker threads: runs go one per task to a pool of this size (results do not depend on
     /// it).
     pub threads: usize,
-    /// Show a progress bar on stderr.
+    /// Show a progress bar on stderr (with the `cli` feature).
     pub progress: bool,
 }
 
@@ -237,22 +237,12 @@ pub fn run_set(scenario: &Scenario, dir: &Path, options: SetOptions) -> RunnerRe
     let (kept, todo): (Vec<usize>, Vec<usize>) =
         (0..n).partition(|&i| finished_run(dir, i, scenario).is_some());
     let steps = scenario.steps();
-    let bar = ProgressBar::with_draw_target(
-        Some(steps * todo.len() as u64),
-        if options.progress {
-            ProgressDrawTarget::stderr()
-        } else {
-            ProgressDrawTarget::hidden()
-        },
+    let bar = Progress::new(
+        steps * todo.len() as u64,
+        options.progress,
+        format!("{} runs", todo.len()),
     );
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {percent:>3}% of {msg}  {elapsed_precise} elapsed, eta {eta}",
-        )
-        .expect("template is valid"),
-    );
-    bar.set_message(format!("{} runs", todo.len()));
-    let log = |line: String| bar.suspend(|| eprintln!("{line}"));
+    let log = |line: String| bar.log(line);
     for &i in &kept {
         log(format!("{}: kept (complete)", run_stem(i)));
     }
@@ -276,7 +266,7 @@ pub fn run_set(scenario: &Scenario, dir: &Path, options: SetOptions) -> RunnerRe
             })
             .collect()
     });
-    bar.finish_and_clear();
+    bar.finish();
     let summary = rebuild_summary(scenario, dir)?;
     let failed: Vec<(usize, String)> = results
         .iter()
@@ -296,7 +286,7 @@ fn run_one(
     scenario: &Scenario,
     index: usize,
     dir: &Path,
-    bar: &ProgressBar,
+    bar: &Progress,
 ) -> RunnerResult<RunRecord> {
     let stem = run_stem(index);
     let csv: PathBuf = dir.join(format!("{stem}.csv"));

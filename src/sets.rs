@@ -5,7 +5,7 @@
 
 use crate::runner::{run_set, RunRecord, RunnerError, RunnerResult, SetOptions, SetSummary};
 use glam::Vec2;
-use shoal_env::Scenario;
+use shoal_env::{read_trajectory, Scenario};
 use shoal_render::figures::{Run, TrajectoryFigure};
 use shoal_render::save_png;
 use std::path::{Path, PathBuf};
@@ -15,25 +15,26 @@ use std::path::{Path, PathBuf};
 pub const REACH_RADIUS: f32 = 1.5;
 
 /// Overrides shared by the experiment examples (the `shoal run` flags).
-#[derive(Clone, Debug, clap::Args)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
 pub struct SetArgs {
     /// Output folder; each set goes to a sub-folder.
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub out: Option<PathBuf>,
     /// Run the first N of the scenario's starts only.
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub runs: Option<usize>,
     /// Simulated seconds per run, replacing the scenario's.
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub duration: Option<f64>,
     /// Seed of the random starts, replacing the scenario's (the paper's 40 starts are seed 1).
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub seed: Option<u64>,
     /// Worker threads (one run per task; results do not depend on it). Default: all cores.
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub threads: Option<usize>,
     /// Folder of the scenario files.
-    #[arg(long, default_value = "scenarios")]
+    #[cfg_attr(feature = "cli", arg(long, default_value = "scenarios"))]
     pub scenarios: PathBuf,
 }
 
@@ -197,50 +198,10 @@ pub fn read_path(dir: &Path, record: &RunRecord) -> RunnerResult<Vec<Vec2>> {
 
 /// The centre's path in a trajectory CSV written by [`shoal_env::Recorder`].
 pub fn read_csv_path(path: &Path) -> RunnerResult<Vec<Vec2>> {
-    let text = read_text(path)?;
-    let bad = |line: usize, why: &str| RunnerError::Mismatch {
-        dir: path.display().to_string(),
-        reason: format!("line {line}: {why}"),
-    };
-    let ([cx, cy], lines) = columns(&text, ["center_x", "center_y"]);
-    let (cx, cy) = match (cx, cy) {
-        (Some(cx), Some(cy)) => (cx, cy),
-        (None, _) => return Err(bad(1, "no `center_x` column")),
-        (_, None) => return Err(bad(1, "no `center_y` column")),
-    };
-    let mut points = Vec::new();
-    for (i, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').collect();
-        let value = |c: usize| -> RunnerResult<f32> {
-            cells
-                .get(c)
-                .and_then(|v| v.parse().ok())
-                .ok_or_else(|| bad(i + 2, "unreadable centre"))
-        };
-        points.push(Vec2::new(value(cx)?, value(cy)?));
-    }
-    Ok(points)
-}
-
-/// The whole text of the file at `path`.
-fn read_text(path: &Path) -> RunnerResult<String> {
-    std::fs::read_to_string(path).map_err(|source| RunnerError::Io {
-        path: path.display().to_string(),
-        source,
-    })
-}
-
-/// The column of each of `names` in a CSV text's header line, and its data lines.
-fn columns<'t, const N: usize>(
-    text: &'t str,
-    names: [&str; N],
-) -> ([Option<usize>; N], std::str::Lines<'t>) {
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    (
-        names.map(|name| header.iter().position(|h| *h == name)),
-        lines,
-    )
+    Ok(read_trajectory(path)?
+        .iter()
+        .map(|s| s.pose.center)
+        .collect())
 }
 
 /// Draws every finished run of the set in `dir` on one plot with the source marked, like the
@@ -296,15 +257,9 @@ pub struct ParticleBand {
 pub fn particle_band(dir: &Path, summary: &SetSummary) -> RunnerResult<Option<ParticleBand>> {
     let mut band: Option<ParticleBand> = None;
     for r in &summary.runs {
-        let text = read_text(&dir.join(&r.trajectory))?;
-        let ([Some(col)], lines) = columns(&text, ["particles"]) else {
-            continue;
-        };
         let mut start = None;
-        for line in lines {
-            let Some(n) = line.split(',').nth(col).and_then(|v| v.parse::<u64>().ok()) else {
-                continue;
-            };
+        for sample in read_trajectory(dir.join(&r.trajectory))? {
+            let n = sample.particles as u64;
             let n0 = *start.get_or_insert(n);
             let change = (n as f64 - n0 as f64) / n0.max(1) as f64;
             let b = band.get_or_insert(ParticleBand {

@@ -4,11 +4,11 @@
 
 use glam::Vec2;
 use shoal_env::{
-    EnvError, MobileTank, MobileTankDef, ParticleCloud, ParticleCloudDef, Simulation, StepSettings,
-    SwimmerSpec, TriangleControl,
+    EnvError, Environment, MobileTank, MobileTankDef, ParticleCloud, ParticleCloudDef, Simulation,
+    StepSettings, Swimmer, SwimmerSpec, TriangleControl,
 };
-use shoal_particles::{FluidBodies, ParticleGroupDef, ParticleSystem};
-use shoal_rigid::{BodyType, PolygonShape};
+use shoal_particles::{step_coupled, FluidBodies, ParticleGroupDef, ParticleSystem, RigidCoupling};
+use shoal_rigid::{BodyType, PolygonShape, World};
 use shoal_swimmers::triangle::TriangleSwimmerDef;
 use shoal_swimmers::{Chemotaxis, Pacemaker, SideDrive};
 
@@ -66,7 +66,7 @@ fn cloud_count_stays_in_band_and_centroid_follows_swimmer_a() {
                 n as f64 >= 0.95 * start as f64 && n <= start,
                 "step {step}: {n} of {start}"
             );
-            let fluid = s.environment.fluid().unwrap();
+            let fluid = s.environment().fluid().unwrap();
             let offset = centroid(fluid) - s.pose().center;
             // 0.5 m is a seventh of the side; measured offsets stay under 0.1 m. A cloud left
             // behind by the swimmer would fail it within a second at 0.5 m/s.
@@ -88,7 +88,8 @@ fn cloud_without_swimming_holds_together_unlike_the_free_block() {
         side: Some(7.0 / 2f32.sqrt()),
         ..ParticleCloudDef::default()
     };
-    let mut free = ParticleSystem::new(def.water.clone()).unwrap();
+    let mut free =
+        ParticleSystem::new(def.water.particle_def(&shoal_env::StepSettings::default())).unwrap();
     let block = PolygonShape::new_box(3.5, 3.5).unwrap();
     for _ in 0..2 {
         free.create_group(&ParticleGroupDef::new(block, Vec2::ZERO))
@@ -114,7 +115,7 @@ fn cloud_without_swimming_holds_together_unlike_the_free_block() {
     let mut s = sim(&triangle(0.0), Box::new(ParticleCloud::new(def).unwrap()));
     let start = s.sample().particles;
     s.run(1500).unwrap();
-    let fluid = s.environment.fluid().unwrap();
+    let fluid = s.environment().fluid().unwrap();
     let held = width(fluid);
     // The stray margin (3 m beyond each edge) bounds the box by construction: 4.95 + 6 m. The
     // test is that it is not needed: nearly every particle is still there, and 90 % lie
@@ -158,11 +159,11 @@ fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
     let tank = MobileTank::new(MobileTankDef::default()).unwrap();
     let mut s = sim(&triangle(0.5), Box::new(tank));
     let walls = s
-        .world
+        .world()
         .bodies()
-        .find(|&b| s.world.body(b).body_type() == BodyType::Static)
+        .find(|&b| s.world().body(b).body_type() == BodyType::Static)
         .unwrap();
-    let wall_start = s.world.body(walls).position();
+    let wall_start = s.world().body(walls).position();
     let start_count = s.sample().particles;
     s.run(700).unwrap();
     let start = s.pose().center;
@@ -170,7 +171,7 @@ fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
     let d = s.pose().center - start;
     // Measured 0.19 m in these 1.5 s; half of it is clear of the stroke's wobble.
     assert!(d.x > 0.09, "forward displacement {d}");
-    let wall_now = s.world.body(walls).position();
+    let wall_now = s.world().body(walls).position();
     // The walls lag the swimmer by about speed x follow time constant (0.13 m/s x 0.25 s);
     // 0.15 m allows twice that plus the wobble; and they have moved most of the way.
     let lag = (s.pose().center - wall_now).length();
@@ -191,7 +192,7 @@ fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
         n <= start_count && n as f64 >= 0.99 * start_count as f64,
         "{n} of {start_count}"
     );
-    let t = s.world.body(walls).transform();
+    let t = s.world().body(walls).transform();
     assert!(t.p.is_finite());
 }
 
@@ -300,7 +301,7 @@ fn cloud_is_deterministic_for_a_seed() {
         };
         let mut s = sim(&triangle(0.5), Box::new(ParticleCloud::new(def).unwrap()));
         s.run(300).unwrap();
-        let fluid = s.environment.fluid().unwrap();
+        let fluid = s.environment().fluid().unwrap();
         (
             s.pose(),
             fluid.positions().to_vec(),
@@ -342,7 +343,7 @@ fn cloud_work(offset: Vec2, seed: u64, steps: usize) -> (f64, f64, usize, usize)
     let (mut lo, mut hi) = (usize::MAX, 0usize);
     for _ in 0..steps {
         s.step().unwrap();
-        let fluid = s.environment.fluid().unwrap();
+        let fluid = s.environment().fluid().unwrap();
         contacts += fluid.contact_count();
         body_contacts += fluid.body_contacts().len();
         lo = lo.min(fluid.live_count());
@@ -456,18 +457,24 @@ fn momentum_neutral_restoring_adds_no_momentum() {
             ..ParticleCloudDef::default()
         })
         .unwrap();
-        let mut s = sim(&triangle(0.0), Box::new(cloud));
+        // The parts of a simulation, so that the upkeep can be called alone: the swimmer
+        // never strokes, so its controller is left out.
+        let mut cloud = cloud;
+        let mut world = World::new(Vec2::ZERO);
+        let swimmer = Swimmer::build(&triangle(0.0), &mut world, Vec2::ZERO, 0.0).unwrap();
+        cloud
+            .setup(&mut world, &swimmer, &StepSettings::default())
+            .unwrap();
+        let mut coupling = RigidCoupling::new();
         // Let the over-dense start push water past the boundary, where the spring acts.
-        s.run(100).unwrap();
-        let before = water_momentum(s.environment.fluid().unwrap());
-        let Simulation {
-            environment,
-            world,
-            swimmer,
-            ..
-        } = &mut s;
-        environment.prepare_step(world, swimmer, 1e-3).unwrap();
-        (water_momentum(s.environment.fluid().unwrap()) - before).length()
+        for _ in 0..100 {
+            cloud.prepare_step(&mut world, &swimmer, 1e-3).unwrap();
+            let fluid = cloud.fluid_mut().unwrap();
+            step_coupled(&mut world, fluid, &mut coupling, 1e-3, 1, 1).unwrap();
+        }
+        let before = water_momentum(cloud.fluid().unwrap());
+        cloud.prepare_step(&mut world, &swimmer, 1e-3).unwrap();
+        (water_momentum(cloud.fluid().unwrap()) - before).length()
     };
     let plain = change(false);
     let neutral = change(true);

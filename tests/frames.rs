@@ -31,17 +31,17 @@ fn scale_and_particles_are_drawn_where_they_are() {
     let frame = frame_of(&sim, &[], &[]);
     assert_eq!(
         frame.particles.positions.len(),
-        sim.environment.fluid().unwrap().live_count()
+        sim.environment().fluid().unwrap().live_count()
     );
     let camera = Camera::new(Vec2::ZERO, 8.0, (400, 400)).unwrap();
     let style = RenderStyle::paper_bands();
     let image = render(&frame, &camera, &style).unwrap();
-    let Swimmer::Triangle { swimmer, .. } = &sim.swimmer else {
+    let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
         unreachable!()
     };
     // The middle of the left face's first scale (0.7 m along the face from its node; 50 px/m,
     // so the 5 cm scale is 2.5 px thick and covers its centre pixel).
-    let scale = sim.world.body(swimmer.body.faces[0].scale_a);
+    let scale = sim.world().body(swimmer.body.faces[0].scale_a);
     let mid = scale.transform().apply(Vec2::new(0.7, 0.0));
     let q = camera.world_to_pixel(mid);
     let c = pixel(&image, q.x as u32, q.y as u32).unwrap();

@@ -7,7 +7,7 @@
 //! "cannot travel" is that inertia-free limit. Numbers: docs/reproduction.md.
 
 use shoal::experiments::gait_rates;
-use shoal_env::{DragDef, DragEnvironment, StepSettings, SwimmerSpec};
+use shoal_env::{DragDef, EnvironmentDef, StepSettings, SwimmerSpec};
 use shoal_swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal_swimmers::StrokeShape;
 
@@ -41,14 +41,15 @@ const FAST_CLOSE: StrokeShape = StrokeShape::Asymmetric {
 
 /// Forward speed (m/s) over 20 whole strokes after the 0.7 s start.
 fn speed(spec: &SwimmerSpec, substeps: u32) -> f32 {
-    let env = DragEnvironment::new(DragDef {
-        substeps,
-        ..DragDef::default()
-    });
+    let env = EnvironmentDef::Drag(DragDef::default());
+    let settings = StepSettings {
+        rigid_substeps: Some(substeps),
+        ..StepSettings::default()
+    };
     let duration = 0.7 + 20.0 * PERIOD;
-    let (_, forward, _) =
-        gait_rates(spec, Box::new(env), StepSettings::default(), duration, 0.7).unwrap();
-    forward
+    gait_rates(spec, &env, settings, duration, 0.7, None)
+        .unwrap()
+        .forward_speed
 }
 
 #[test]

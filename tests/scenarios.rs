@@ -113,14 +113,30 @@ fn out_of_range_values_point_at_their_field() {
     assert_eq!((line, field.as_deref()), (3, Some("environment.side")));
     let (line, _, field, _) = error_of(&BASE.replace("groups: 2", "groups: 0"));
     assert_eq!((line, field.as_deref()), (3, Some("environment.groups")));
-    let drag = BASE.replace(
-        "Tank(side: 20.0, center: (1.0, -2.0), groups: 2)",
-        "Drag(substeps: 0)",
-    );
+    let drag = BASE
+        .replace(
+            "Tank(side: 20.0, center: (1.0, -2.0), groups: 2)",
+            "Drag(density: 1.0)",
+        )
+        .replace("record_interval: 0.05,", "step: (rigid_substeps: 0),");
     assert_ne!(drag, BASE, "the base scenario's environment line changed");
     let (line, _, field, msg) = error_of(&drag);
-    assert_eq!((line, field.as_deref()), (3, Some("environment.substeps")));
+    assert_eq!((line, field.as_deref()), (8, Some("step.rigid_substeps")));
     assert!(msg.contains('0'), "{msg}");
+    // The water's fluid steps once per rigid step: a tank cannot sub-step.
+    let text = BASE.replace("record_interval: 0.05,", "step: (rigid_substeps: 2),");
+    let (line, _, field, _) = error_of(&text);
+    assert_eq!((line, field.as_deref()), (8, Some("step.rigid_substeps")));
+    let text = BASE.replace("record_interval: 0.05,", "step: (particle_iterations: 9),");
+    let (line, _, field, _) = error_of(&text);
+    assert_eq!(
+        (line, field.as_deref()),
+        (8, Some("step.particle_iterations"))
+    );
+    // The solver settings are the step's, not the water's.
+    let text = BASE.replace("groups: 2)", "groups: 2, water: (mode: Parallel))");
+    let (_, _, field, _) = error_of(&text);
+    assert_eq!(field.as_deref(), Some("environment.water.mode"));
     let text = BASE.replace("record_interval: 0.05,", "step: (dt: 0.5),");
     let (line, _, field, _) = error_of(&text);
     assert_eq!((line, field.as_deref()), (8, Some("step.dt")));

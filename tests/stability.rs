@@ -34,24 +34,24 @@ fn check_run(spec: SwimmerSpec, side: f32, seconds: f64) {
         if step % 50 != 0 {
             continue;
         }
-        let Swimmer::Triangle { swimmer, .. } = &sim.swimmer else {
+        let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
             unreachable!()
         };
-        let sides = swimmer.side_lengths(&sim.world);
+        let sides = swimmer.side_lengths(sim.world());
         for k in 0..3 {
             min_side[k] = min_side[k].min(sides[k]);
             max_side[k] = max_side[k].max(sides[k]);
         }
-        let fluid = sim.environment.fluid().unwrap();
+        let fluid = sim.environment().fluid().unwrap();
         assert!(
             fluid.positions().iter().all(|p| p.is_finite()),
             "non-finite particle at step {step}"
         );
         for f in &swimmer.body.faces {
             for scale in [f.scale_a, f.scale_b] {
-                let body = sim.world.body(scale);
+                let body = sim.world().body(scale);
                 let xf = body.transform();
-                let shape = sim.world.fixture(body.fixtures()[0]).shape();
+                let shape = sim.world().fixture(body.fixtures()[0]).shape();
                 for &p in fluid.positions() {
                     if shape.test_point(&xf, p) {
                         let depth = -shape.compute_distance(&xf, p).distance;

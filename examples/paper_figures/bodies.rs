@@ -41,10 +41,10 @@ fn white() -> RenderStyle {
 /// Fixture outlines of `bodies`, filled with `fill(i)` for the i-th body (alpha shows overlaps).
 fn body_shapes(sim: &Simulation, bodies: &[shoal::rigid::BodyHandle], frame: &mut Frame) {
     for (i, &b) in bodies.iter().enumerate() {
-        let body = sim.world.body(b);
+        let body = sim.world().body(b);
         let xf = body.transform();
         for &f in body.fixtures() {
-            match sim.world.fixture(f).shape() {
+            match sim.world().fixture(f).shape() {
                 Shape::Polygon(p) => frame.polygons.push(Polygon {
                     vertices: p.vertices().iter().map(|&v| xf.apply(v)).collect(),
                     fill: fill(i),
@@ -75,10 +75,10 @@ fn fill(i: usize) -> Rgba {
 /// blue), revolute joints as green rings, prismatic joints as purple rings joined by a dotted
 /// line. `passive` lists the distance joints drawn as passive.
 fn joint_marks(sim: &Simulation, passive: &[shoal::rigid::JointHandle], frame: &mut Frame) {
-    for j in sim.world.joints() {
-        let joint = sim.world.joint(j);
-        let a = joint.anchor_a(&sim.world.body(joint.body_a()).transform());
-        let b = joint.anchor_b(&sim.world.body(joint.body_b()).transform());
+    for j in sim.world().joints() {
+        let joint = sim.world().joint(j);
+        let a = joint.anchor_a(&sim.world().body(joint.body_a()).transform());
+        let b = joint.anchor_b(&sim.world().body(joint.body_b()).transform());
         let ring = |c: Rgba| Circle {
             center: a,
             radius: MARK_M * 1.4,
@@ -148,7 +148,7 @@ pub fn fig05_triangle_body(out: &Path) -> FigResult<Vec<PathBuf>> {
         0.7 + 0.25 * (std::f64::consts::TAU / 90.0),
         |_| {},
     )?;
-    let Swimmer::Triangle { swimmer, .. } = &sim.swimmer else {
+    let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
         unreachable!("built as a triangle")
     };
     let body = &swimmer.body;
@@ -180,14 +180,14 @@ pub fn fig05_triangle_body(out: &Path) -> FigResult<Vec<PathBuf>> {
 /// two base corners that face each other.
 fn chamber(sim: &Simulation, jet: &JetSwimmer, side: usize) -> Vec<Vec2> {
     let corners = |t: usize| -> Vec<Vec2> {
-        let body = sim.world.body(jet.triangles[t]);
+        let body = sim.world().body(jet.triangles[t]);
         let xf = body.transform();
-        match sim.world.fixture(body.fixtures()[0]).shape() {
+        match sim.world().fixture(body.fixtures()[0]).shape() {
             Shape::Polygon(p) => p.vertices().iter().map(|&v| xf.apply(v)).collect(),
             _ => Vec::new(),
         }
     };
-    let apex = sim.world.body(jet.triangles[MIDDLE]).position();
+    let apex = sim.world().body(jet.triangles[MIDDLE]).position();
     let (m, o) = (corners(MIDDLE), corners(side));
     let far = |v: &Vec2| (*v - apex).length_squared();
     // Base corners are the two far vertices; of each pair, the one nearer the other triangle.
@@ -225,7 +225,7 @@ pub fn fig07_jet_body(out: &Path) -> FigResult<Vec<PathBuf>> {
         0.7 + 0.25 * (std::f64::consts::TAU / 45.0),
         |_| {},
     )?;
-    let Swimmer::Jet { swimmer: jet, .. } = &sim.swimmer else {
+    let Swimmer::Jet { swimmer: jet, .. } = sim.swimmer() else {
         unreachable!("built as a jet")
     };
     let mut frame = Frame::default();

@@ -112,7 +112,7 @@ fn main() -> FigResult<()> {
 
 /// Steps `sim` until its clock reaches `t` s, calling `each` after every step.
 pub fn run_until(sim: &mut Simulation, t: f64, mut each: impl FnMut(&Simulation)) -> EnvResult<()> {
-    let steps = (t / sim.settings.dt as f64).round() as u64;
+    let steps = (t / sim.settings().dt as f64).round() as u64;
     while sim.steps() < steps {
         sim.step()?;
         each(sim);

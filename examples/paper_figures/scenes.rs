@@ -73,9 +73,9 @@ fn paint_bodies(frame: &mut Frame, sim: &Simulation, colour: Rgba) {
 
 /// The colour `frame_of` gives static bodies, if the world has any.
 fn walls_colour(sim: &Simulation) -> Option<Rgba> {
-    sim.world
+    sim.world()
         .bodies()
-        .any(|b| sim.world.body(b).body_type() == BodyType::Static)
+        .any(|b| sim.world().body(b).body_type() == BodyType::Static)
         .then_some(Rgba::rgb(90, 90, 100))
 }
 
@@ -209,7 +209,7 @@ pub fn fig04_cloud_at_source(out: &Path) -> FigResult<Vec<PathBuf>> {
     let mut frame = trails.frame(&sim);
     tags_as_groups(&mut frame);
     paint_bodies(&mut frame, &sim, Rgba::rgb(200, 40, 40));
-    let camera = Camera::new(0.5 * (sim.pose().center + sim.source), 9.0, PX)?;
+    let camera = Camera::new(0.5 * (sim.pose().center + sim.source()), 9.0, PX)?;
     save(
         &render(&frame, &camera, &band_style())?,
         out,
@@ -265,7 +265,7 @@ struct Bands {
 
 impl Bands {
     fn observe(&mut self, sim: &Simulation) {
-        let Some(fluid) = sim.environment.fluid() else {
+        let Some(fluid) = sim.environment().fluid() else {
             return;
         };
         let first = sim.steps() <= 1;
@@ -281,7 +281,10 @@ impl Bands {
     }
 
     fn tags(&self, sim: &Simulation) -> Vec<u32> {
-        let fluid = sim.environment.fluid().expect("the mobile tank has water");
+        let fluid = sim
+            .environment()
+            .fluid()
+            .expect("the mobile tank has water");
         (0..fluid.len())
             .map(|slot| {
                 let h = fluid.handle(slot);
@@ -322,10 +325,10 @@ pub fn fig16_mobile_tank(out: &Path) -> FigResult<Vec<PathBuf>> {
         }
     }
     let walls = sim
-        .world
+        .world()
         .bodies()
-        .find(|&b| sim.world.body(b).body_type() == BodyType::Static)
-        .map(|b| sim.world.body(b).position())
+        .find(|&b| sim.world().body(b).body_type() == BodyType::Static)
+        .map(|b| sim.world().body(b).position())
         .unwrap_or(sim.pose().center);
     let camera = Camera::new(walls, 11.0, PX)?;
     save(

@@ -58,7 +58,7 @@ fn one_stroke_traces(
     run_until(&mut sim, STROKE_START, |_| {})?;
     let centre = sim.pose().center;
     let body = apices(&sim);
-    let fluid = sim.environment.fluid().ok_or("the tank has water")?;
+    let fluid = sim.environment().fluid().ok_or("the tank has water")?;
     let handles: Vec<_> = (0..fluid.len())
         .filter(|&s| (fluid.positions()[s] - centre).length() < reach)
         .map(|s| fluid.handle(s))
@@ -70,7 +70,7 @@ fn one_stroke_traces(
         p.fill = Rgba::rgb(255, 255, 255);
     }
     let sample = |sim: &Simulation, traces: &mut [ParticleTrace]| {
-        let fluid = sim.environment.fluid().expect("tank water");
+        let fluid = sim.environment().fluid().expect("tank water");
         for (t, &h) in traces.iter_mut().zip(&handles) {
             if let Some(s) = fluid.index_of(h) {
                 t.positions.push(fluid.positions()[s]);
@@ -174,10 +174,10 @@ pub fn fig14_traces(out: &Path) -> FigResult<Vec<PathBuf>> {
 
 /// The three node positions, front first.
 fn apices(sim: &Simulation) -> [Vec2; 3] {
-    let Swimmer::Triangle { swimmer, .. } = &sim.swimmer else {
+    let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
         unreachable!("built as a triangle")
     };
-    [FRONT, BACK_LEFT, BACK_RIGHT].map(|i| swimmer.node(&sim.world, i))
+    [FRONT, BACK_LEFT, BACK_RIGHT].map(|i| swimmer.node(sim.world(), i))
 }
 
 /// Fig. 15: one stroke of the 90-degree right-lead gait (it turns left) in a 10 m tank, in

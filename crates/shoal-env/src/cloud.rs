@@ -5,13 +5,15 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
-use crate::tank::{clear_swimmer_volume, paper_water};
+use crate::tank::clear_swimmer_volume;
+use crate::water::WaterDef;
 use glam::Vec2;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
-use shoal_particles::{ParticleGroupDef, ParticleSystem, ParticleSystemDef};
+use shoal_particles::{ParticleGroupDef, ParticleSystem};
 use shoal_rigid::{PolygonShape, Shape, World};
 
 /// The particle cloud's parameters; defaults are the paper's behaviour.
@@ -85,7 +87,7 @@ pub struct ParticleCloudDef {
     /// Seed of the exchange RNG (which particle, which edge, where on it).
     pub seed: u64,
     /// The water.
-    pub water: ParticleSystemDef,
+    pub water: WaterDef,
 }
 
 impl Default for ParticleCloudDef {
@@ -109,7 +111,7 @@ impl Default for ParticleCloudDef {
             water_color: 0,
             band_colors: [1, 2],
             seed: 0,
-            water: paper_water(),
+            water: WaterDef::default(),
         }
     }
 }
@@ -278,7 +280,7 @@ impl ParticleCloud {
     /// A cloud from `def` (water is created at setup, around the swimmer).
     pub fn new(def: ParticleCloudDef) -> EnvResult<ParticleCloud> {
         def.validate()?;
-        let fluid = ParticleSystem::new(def.water.clone())?;
+        let fluid = ParticleSystem::new(def.water.particle_def(&StepSettings::default()))?;
         let rng = Pcg64::seed_from_u64(def.seed);
         Ok(ParticleCloud {
             def,
@@ -441,7 +443,13 @@ impl Environment for ParticleCloud {
         "cloud"
     }
 
-    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+    fn setup(
+        &mut self,
+        world: &mut World,
+        swimmer: &Swimmer,
+        step: &StepSettings,
+    ) -> EnvResult<()> {
+        self.fluid = ParticleSystem::new(self.def.water.particle_def(step))?;
         let d = &self.def;
         self.side = side_around_swimmer(
             world,

@@ -2,6 +2,7 @@
 //! contact with the water feels `F_T = -λ_T sgn(v_T) v_T²` along the face and
 //! `F_N = -λ_N sgn(v_N) v_N²` across it, with `λ = ½ ρ C l`.
 
+use crate::swimmer::Swimmer;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 use shoal_rigid::math::cross;
@@ -17,12 +18,6 @@ pub struct DragDef {
     pub shape_coefficient: f32,
     /// `λ_N / λ_T` (10 in the paper, as for some swimming animals).
     pub normal_to_tangential: f32,
-    /// Rigid sub-steps per simulation step (8). The drag is explicit and the paper's rigid
-    /// solve has one iteration; at 1 ms the jet swimmer's 3 m arms sweep water at up to 30 m/s
-    /// and their drag impulse per step is comparable with their momentum, which one iteration
-    /// cannot resolve. 8 sub-steps converge the jet's strokes (docs/reproduction.md, the jet
-    /// under drag). The controller still runs once per simulation step.
-    pub substeps: u32,
 }
 
 impl Default for DragDef {
@@ -31,7 +26,6 @@ impl Default for DragDef {
             density: 1.0,
             shape_coefficient: 1.0,
             normal_to_tangential: 10.0,
-            substeps: 8,
         }
     }
 }
@@ -172,12 +166,17 @@ pub struct DragEnvironment {
     faces: Vec<DragFace>,
 }
 
-/// Largest accepted [`DragDef::substeps`] (a 1 ms step cut to 1 µs).
-pub const MAX_DRAG_SUBSTEPS: u32 = 1000;
+/// Rigid sub-steps per simulation step under drag when the step settings leave it open
+/// ([`StepSettings::rigid_substeps`](crate::StepSettings::rigid_substeps)). The drag is
+/// explicit and the paper's rigid solve has one iteration; at 1 ms the jet swimmer's 3 m arms
+/// sweep water at up to 30 m/s and their drag impulse per step is comparable with their
+/// momentum, which one iteration cannot resolve. 8 sub-steps converge the jet's strokes
+/// (docs/reproduction.md, the jet under drag). The controller still runs once per simulation
+/// step.
+pub const DEFAULT_DRAG_SUBSTEPS: u32 = 8;
 
 impl DragDef {
-    /// Rejects non-positive or non-finite coefficients and sub-step counts outside
-    /// `1..=MAX_DRAG_SUBSTEPS`, naming the field.
+    /// Rejects non-positive or non-finite coefficients, naming the field.
     pub fn validate(&self) -> crate::EnvResult<()> {
         for (field, v) in [
             ("DragDef.density", self.density),
@@ -187,13 +186,6 @@ impl DragDef {
             if !(v.is_finite() && v > 0.0) {
                 return Err(crate::error::invalid(field, v, "must be finite and > 0"));
             }
-        }
-        if !(1..=MAX_DRAG_SUBSTEPS).contains(&self.substeps) {
-            return Err(crate::error::invalid(
-                "DragDef.substeps",
-                self.substeps,
-                "must be in 1..=1000",
-            ));
         }
         Ok(())
     }
@@ -217,21 +209,22 @@ impl crate::environment::Environment for DragEnvironment {
     fn setup(
         &mut self,
         world: &mut World,
-        swimmer: &crate::swimmer::Swimmer,
+        swimmer: &Swimmer,
+        _step: &crate::StepSettings,
     ) -> crate::EnvResult<()> {
         self.def.validate()?;
-        self.faces = swimmer.drag_faces(world);
+        self.faces = drag_faces(swimmer, world);
         Ok(())
     }
 
-    fn rigid_substeps(&self) -> u32 {
-        self.def.substeps
+    fn default_rigid_substeps(&self) -> u32 {
+        DEFAULT_DRAG_SUBSTEPS
     }
 
     fn prepare_step(
         &mut self,
         world: &mut World,
-        _swimmer: &crate::swimmer::Swimmer,
+        _swimmer: &Swimmer,
         dt: f32,
     ) -> crate::EnvResult<()> {
         apply_drag(&self.def, &self.faces, world, dt)?;
@@ -244,5 +237,38 @@ impl crate::environment::Environment for DragEnvironment {
 
     fn fluid_mut(&mut self) -> Option<&mut shoal_particles::ParticleSystem> {
         None
+    }
+}
+
+/// The faces of `swimmer` that meet the water, for the drag model: the triangle's three sides
+/// between nodes; the jet swimmer's triangle sides.
+pub fn drag_faces(swimmer: &Swimmer, world: &World) -> Vec<DragFace> {
+    match swimmer {
+        Swimmer::Triangle { swimmer, .. } => swimmer
+            .body
+            .faces
+            .iter()
+            .map(|f| DragFace::Span {
+                a: swimmer.body.nodes[f.a],
+                b: swimmer.body.nodes[f.b],
+            })
+            .collect(),
+        Swimmer::Jet { swimmer, .. } => {
+            let mut faces = Vec::with_capacity(9);
+            for &t in &swimmer.triangles {
+                let shape = *world.fixture(world.body(t).fixtures()[0]).shape();
+                if let shoal_rigid::Shape::Polygon(p) = shape {
+                    let v = p.vertices();
+                    for i in 0..v.len() {
+                        faces.push(DragFace::Rigid {
+                            body: t,
+                            local_a: v[i],
+                            local_b: v[(i + 1) % v.len()],
+                        });
+                    }
+                }
+            }
+            faces
+        }
     }
 }

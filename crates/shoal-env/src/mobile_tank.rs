@@ -24,11 +24,13 @@
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
-use crate::tank::{build_walls, clear_swimmer_volume, paper_water};
+use crate::tank::{build_walls, clear_swimmer_volume};
+use crate::water::WaterDef;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
-use shoal_particles::{ParticleGroupDef, ParticleSystem, ParticleSystemDef};
+use shoal_particles::{ParticleGroupDef, ParticleSystem};
 use shoal_rigid::{BodyHandle, PolygonShape, Shape, World};
 
 /// The mobile tank's parameters; defaults follow the paper's tank.
@@ -60,7 +62,7 @@ pub struct MobileTankDef {
     /// wall), are deleted as strays.
     pub stray_margin: f32,
     /// The water.
-    pub water: ParticleSystemDef,
+    pub water: WaterDef,
 }
 
 impl Default for MobileTankDef {
@@ -73,7 +75,7 @@ impl Default for MobileTankDef {
             follow_time_constant: 0.25,
             max_step_displacement: 0.05,
             stray_margin: 0.5,
-            water: paper_water(),
+            water: WaterDef::default(),
         }
     }
 }
@@ -140,7 +142,7 @@ impl MobileTank {
     /// A mobile tank from `def` (walls and water are created at setup, around the swimmer).
     pub fn new(def: MobileTankDef) -> EnvResult<MobileTank> {
         def.validate()?;
-        let fluid = ParticleSystem::new(def.water.clone())?;
+        let fluid = ParticleSystem::new(def.water.particle_def(&StepSettings::default()))?;
         Ok(MobileTank {
             def,
             fluid,
@@ -222,7 +224,13 @@ impl Environment for MobileTank {
         "mobile_tank"
     }
 
-    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+    fn setup(
+        &mut self,
+        world: &mut World,
+        swimmer: &Swimmer,
+        step: &StepSettings,
+    ) -> EnvResult<()> {
+        self.fluid = ParticleSystem::new(self.def.water.particle_def(step))?;
         let d = &self.def;
         self.side = side_around_swimmer(
             world,

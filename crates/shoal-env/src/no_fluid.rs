@@ -2,6 +2,7 @@
 
 use crate::environment::Environment;
 use crate::error::EnvResult;
+use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
 use shoal_particles::ParticleSystem;
 use shoal_rigid::World;
@@ -15,7 +16,12 @@ impl Environment for NoFluid {
         "no_fluid"
     }
 
-    fn setup(&mut self, _world: &mut World, _swimmer: &Swimmer) -> EnvResult<()> {
+    fn setup(
+        &mut self,
+        _world: &mut World,
+        _swimmer: &Swimmer,
+        _step: &StepSettings,
+    ) -> EnvResult<()> {
         Ok(())
     }
 

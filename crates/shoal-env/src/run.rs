@@ -59,7 +59,7 @@ fn run_in_pool(
 ) -> EnvResult<RunSummary> {
     let clock = std::time::Instant::now();
     let start = sim.pose();
-    let dist = |c: Vec2| c.distance(sim.source);
+    let dist = |c: Vec2| c.distance(sim.source());
     let mut min_distance = dist(start.center);
     recorder.push(sim.sample())?;
     let mut heading = start.heading;
@@ -69,7 +69,7 @@ fn run_in_pool(
     for i in 1..=steps {
         sim.step()?;
         let pose = sim.pose();
-        min_distance = min_distance.min(pose.center.distance(sim.source));
+        min_distance = min_distance.min(pose.center.distance(sim.source()));
         heading += wrap_angle(pose.heading - last_heading);
         last_heading = pose.heading;
         if recorder.due(sim.steps()) || i == steps {
@@ -89,12 +89,12 @@ fn run_in_pool(
         start_heading: start.heading,
         final_center: end.center,
         final_heading: heading,
-        initial_distance_to_source: start.center.distance(sim.source),
-        final_distance_to_source: end.center.distance(sim.source),
+        initial_distance_to_source: start.center.distance(sim.source()),
+        final_distance_to_source: end.center.distance(sim.source()),
         min_distance_to_source: min_distance,
         path_length: path,
         displacement: end.center.distance(start.center),
-        simulated_s: steps as f64 * sim.settings.dt as f64,
+        simulated_s: steps as f64 * sim.settings().dt as f64,
         wall_s: clock.elapsed().as_secs_f64(),
         steps,
         mean_particles: if samples > 0 {

@@ -5,67 +5,22 @@ use crate::error::{invalid, EnvError, EnvResult};
 use crate::record::Sample;
 use crate::swimmer::{Pose, Swimmer, SwimmerSpec};
 use glam::Vec2;
-use serde::{Deserialize, Serialize};
-use shoal_particles::rigid_coupling::RigidCoupling;
+use shoal_particles::rigid_coupling::{step_coupled, CoupledStepError, RigidCoupling};
 use shoal_rigid::World;
 
-/// Time stepping and solver settings of a run; defaults are the paper's.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct StepSettings {
-    /// Time step, s (1 ms).
-    pub dt: f32,
-    /// Rigid velocity iterations (1).
-    pub velocity_iterations: u32,
-    /// Rigid position iterations (1).
-    pub position_iterations: u32,
-}
+pub use crate::settings::StepSettings;
 
-impl Default for StepSettings {
-    fn default() -> Self {
-        StepSettings {
-            dt: 1e-3,
-            velocity_iterations: 1,
-            position_iterations: 1,
-        }
-    }
-}
-
-impl StepSettings {
-    /// Rejects a non-positive or non-finite time step and zero iterations. Time steps above
-    /// 20 ms are refused too: the swimmer's 100 Hz springs need `2 pi f dt` well below 1, and
-    /// liquidfun's per-step pressure rule makes the fluid meaningless at such steps.
-    pub fn validate(&self) -> EnvResult<()> {
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.02) {
-            return Err(invalid(
-                "StepSettings.dt",
-                self.dt,
-                "must be in (0, 0.02] s",
-            ));
-        }
-        if self.velocity_iterations == 0 {
-            return Err(invalid(
-                "StepSettings.velocity_iterations",
-                0,
-                "must be >= 1",
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// A swimmer in an environment, with the gradient source.
+/// A swimmer in an environment, with the gradient source. Built from validated parts, it keeps
+/// them: the world, swimmer, environment and settings are read through accessors and change
+/// only by stepping.
 pub struct Simulation {
-    /// The rigid world (swimmer, walls).
-    pub world: World,
-    /// The swimmer and its controller.
-    pub swimmer: Swimmer,
-    /// The environment.
-    pub environment: Box<dyn Environment>,
-    /// Gradient source position, m (not a physical body).
-    pub source: Vec2,
-    /// Stepping settings.
-    pub settings: StepSettings,
+    world: World,
+    swimmer: Swimmer,
+    environment: Box<dyn Environment>,
+    source: Vec2,
+    settings: StepSettings,
+    /// Rigid sub-steps per step: the settings', or the environment's default.
+    rigid_substeps: u32,
     steps: u64,
     coupling: RigidCoupling,
     /// The swimmer's bodies, listed once (they never change), for the per-step check.
@@ -83,7 +38,7 @@ impl Simulation {
         source: Vec2,
         settings: StepSettings,
     ) -> EnvResult<Simulation> {
-        settings.validate()?;
+        settings.validate_for(environment.fluid().is_some())?;
         if !center.is_finite() {
             return Err(invalid("start.center", center, "must be finite"));
         }
@@ -95,12 +50,14 @@ impl Simulation {
         }
         let mut world = World::new(Vec2::ZERO);
         let swimmer = Swimmer::build(swimmer, &mut world, center, heading)?;
-        environment.setup(&mut world, &swimmer)?;
-        let substeps = environment.rigid_substeps();
-        if substeps == 0 || (substeps > 1 && environment.fluid().is_some()) {
+        environment.setup(&mut world, &swimmer, &settings)?;
+        let rigid_substeps = settings
+            .rigid_substeps
+            .unwrap_or_else(|| environment.default_rigid_substeps());
+        if rigid_substeps == 0 || (rigid_substeps > 1 && environment.fluid().is_some()) {
             return Err(invalid(
-                "environment.substeps",
-                substeps,
+                "StepSettings.rigid_substeps",
+                rigid_substeps,
                 "must be 1 with a particle fluid, and at least 1 without",
             ));
         }
@@ -112,9 +69,48 @@ impl Simulation {
             environment,
             source,
             settings,
+            rigid_substeps,
             steps: 0,
             coupling: RigidCoupling::new(),
         })
+    }
+
+    /// The rigid world (swimmer, walls).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The swimmer and its controller.
+    pub fn swimmer(&self) -> &Swimmer {
+        &self.swimmer
+    }
+
+    /// The environment.
+    pub fn environment(&self) -> &dyn Environment {
+        self.environment.as_ref()
+    }
+
+    /// Gradient source position, m (not a physical body).
+    pub fn source(&self) -> Vec2 {
+        self.source
+    }
+
+    /// The settings it steps with (validated when it was built).
+    pub fn settings(&self) -> StepSettings {
+        self.settings
+    }
+
+    /// Rigid sub-steps per step: the settings' or, unset there, the environment's default.
+    pub fn rigid_substeps(&self) -> u32 {
+        self.rigid_substeps
+    }
+
+    /// Times the fluid's stages from now on (read with `environment().fluid()` and
+    /// `stage_times`); timing changes no result. No-op without a fluid.
+    pub fn set_profiling(&mut self, on: bool) {
+        if let Some(fluid) = self.environment.fluid_mut() {
+            fluid.set_profiling(on);
+        }
     }
 
     /// Steps taken.
@@ -150,28 +146,21 @@ impl Simulation {
         let t = self.time() as f32;
         self.swimmer
             .control(&mut self.world, self.source, t, s.dt)?;
-        let substeps = self.environment.rigid_substeps();
-        if substeps > 1 {
-            // Only fluid-free environments sub-step (checked in `new`).
-            let h = s.dt / substeps as f32;
-            for _ in 0..substeps {
-                self.environment
-                    .prepare_step(&mut self.world, &self.swimmer, h)?;
-                self.world
-                    .step(h, s.velocity_iterations, s.position_iterations)?;
-            }
-        } else {
+        // Only fluid-free environments sub-step (checked in `new`).
+        let n = self.rigid_substeps;
+        let h = s.dt / n as f32;
+        for _ in 0..n {
             self.environment
-                .prepare_step(&mut self.world, &self.swimmer, s.dt)?;
-            let step = self
-                .world
-                .begin_step(s.dt, s.velocity_iterations, s.position_iterations)?;
-            if let Some(fluid) = self.environment.fluid_mut() {
-                self.coupling.gather(&self.world, fluid);
-                fluid.step(s.dt, &mut self.coupling.bodies)?;
-                self.coupling.write_back(&mut self.world)?;
+                .prepare_step(&mut self.world, &self.swimmer, h)?;
+            let (vi, pi) = (s.velocity_iterations, s.position_iterations);
+            match self.environment.fluid_mut() {
+                Some(fluid) => step_coupled(&mut self.world, fluid, &mut self.coupling, h, vi, pi)
+                    .map_err(|e| match e {
+                        CoupledStepError::Rigid(e) => EnvError::from(e),
+                        CoupledStepError::Particles(e) => EnvError::from(e),
+                    })?,
+                None => self.world.step(h, vi, pi)?,
             }
-            self.world.finish_step(&step);
         }
         self.steps += 1;
         self.check_stable()

@@ -1,6 +1,5 @@
 //! A swimmer in the coupled world: its morphology, its controller, and what a run records of it.
 
-use crate::drag::DragFace;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 use shoal_rigid::{BodyHandle, World};
@@ -178,39 +177,6 @@ impl Swimmer {
                 .chain(&swimmer.vertex_circles)
                 .copied()
                 .collect(),
-        }
-    }
-
-    /// The faces that meet the water, for the drag model: the triangle's three sides between
-    /// nodes; the jet swimmer's triangle sides.
-    pub fn drag_faces(&self, world: &World) -> Vec<DragFace> {
-        match self {
-            Swimmer::Triangle { swimmer, .. } => swimmer
-                .body
-                .faces
-                .iter()
-                .map(|f| DragFace::Span {
-                    a: swimmer.body.nodes[f.a],
-                    b: swimmer.body.nodes[f.b],
-                })
-                .collect(),
-            Swimmer::Jet { swimmer, .. } => {
-                let mut faces = Vec::with_capacity(9);
-                for &t in &swimmer.triangles {
-                    let shape = *world.fixture(world.body(t).fixtures()[0]).shape();
-                    if let shoal_rigid::Shape::Polygon(p) = shape {
-                        let v = p.vertices();
-                        for i in 0..v.len() {
-                            faces.push(DragFace::Rigid {
-                                body: t,
-                                local_a: v[i],
-                                local_b: v[(i + 1) % v.len()],
-                            });
-                        }
-                    }
-                }
-                faces
-            }
         }
     }
 

@@ -3,21 +3,13 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
+use crate::water::WaterDef;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
-use shoal_particles::{ParticleGroupDef, ParticleSystem, ParticleSystemDef};
+use shoal_particles::{ParticleGroupDef, ParticleSystem};
 use shoal_rigid::{BodyDef, BodyHandle, FixtureDef, PolygonShape, Shape, World};
-
-/// The paper's water: radius 0.125 m, density 0.005 kg/m², no gravity, liquidfun's pressure
-/// and damping strengths.
-pub fn paper_water() -> ParticleSystemDef {
-    ParticleSystemDef {
-        radius: 0.125,
-        density: 0.005,
-        ..ParticleSystemDef::default()
-    }
-}
 
 /// A walled square tank.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -33,7 +25,7 @@ pub struct TankDef {
     /// raise pressure).
     pub groups: u32,
     /// The water.
-    pub water: ParticleSystemDef,
+    pub water: WaterDef,
 }
 
 impl Default for TankDef {
@@ -43,7 +35,7 @@ impl Default for TankDef {
             center: Vec2::ZERO,
             wall_thickness: 1.0,
             groups: 2,
-            water: paper_water(),
+            water: WaterDef::default(),
         }
     }
 }
@@ -122,10 +114,10 @@ pub struct Tank {
 }
 
 impl Tank {
-    /// A tank from `def` (water is created at setup).
+    /// A tank from `def` (water is created at setup, stepped as the simulation's settings say).
     pub fn new(def: TankDef) -> EnvResult<Tank> {
         def.validate()?;
-        let fluid = ParticleSystem::new(def.water.clone())?;
+        let fluid = ParticleSystem::new(def.water.particle_def(&StepSettings::default()))?;
         Ok(Tank {
             def,
             fluid,
@@ -144,7 +136,13 @@ impl Environment for Tank {
         "tank"
     }
 
-    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+    fn setup(
+        &mut self,
+        world: &mut World,
+        swimmer: &Swimmer,
+        step: &StepSettings,
+    ) -> EnvResult<()> {
+        self.fluid = ParticleSystem::new(self.def.water.particle_def(step))?;
         let d = &self.def;
         self.walls = Some(build_walls(world, d.center, d.side, d.wall_thickness)?);
         let shape = Shape::Polygon(PolygonShape::new_box(0.5 * d.side, 0.5 * d.side)?);

@@ -57,6 +57,14 @@ impl EnvironmentDef {
         })
     }
 
+    /// Whether it has a particle fluid.
+    pub fn has_fluid(&self) -> bool {
+        matches!(
+            self,
+            EnvironmentDef::Tank(_) | EnvironmentDef::Cloud(_) | EnvironmentDef::MobileTank(_)
+        )
+    }
+
     /// Short name, as the environment's own.
     pub fn name(&self) -> &'static str {
         match self {
@@ -184,7 +192,7 @@ impl Scenario {
         finite_positive("record_interval", self.record_interval)?;
         finite("source", self.source.x + self.source.y, self.source)?;
         self.step
-            .validate()
+            .validate_for(self.environment.has_fluid())
             .map_err(|e| relocate(e, "StepSettings", "step"))?;
         if self.steps() == 0 {
             return Err(invalid(

@@ -1,11 +1,12 @@
 //! The paper's figures, made from plain data (no physics types): trajectories of many runs
 //! (Figs. 10-13), particle traces coloured by speed (Fig. 14), and frames of one stroke side
-//! by side (Fig. 15), and finished images tiled into one (the 2 x 2 Fig. 14).
+//! by side (Fig. 15), labelled scatter plots (cost against error), and finished images tiled into one (the 2 x 2 Fig. 14).
 
 mod colour_bar;
 mod legend;
 mod plot;
 mod quarters;
+mod scatter;
 mod tile;
 mod traces;
 mod trajectories;
@@ -13,6 +14,7 @@ mod trajectories;
 pub use colour_bar::{colour_bar_room, ColourBar};
 pub use legend::legend;
 pub use quarters::{stance_frame, PanelFigure, StanceStyle};
+pub use scatter::{ScatterFigure, ScatterPoint};
 pub use tile::tile;
 pub use traces::{ParticleTrace, TraceColouring, TraceFigure};
 pub use trajectories::{Run, TrajectoryFigure};
