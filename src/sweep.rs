@@ -712,34 +712,25 @@ fn markdown(rows: &[(Config, Row)], opts: &SweepOptions) -> String {
             diff(ra.turning, rb.turning),
         );
     }
-    let front = pareto(&sc, |x| x.1);
+    // Row numbers as the table gives them (from 1).
+    let rows_of = |front: Vec<usize>| {
+        let numbers: Vec<String> = front.iter().map(|i| (i + 1).to_string()).collect();
+        numbers.join(", ")
+    };
     let _ = writeln!(
         s,
         "\nPareto front (cost against B endpoint error): rows {}.",
-        front
-            .iter()
-            .map(|i| (i + 1).to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
+        rows_of(pareto(&sc, |x| x.1))
     );
-    let front = pareto(&sc, |x| x.2);
     let _ = writeln!(
         s,
         "Pareto front (cost against forward-speed error): rows {}.",
-        front
-            .iter()
-            .map(|i| (i + 1).to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
+        rows_of(pareto(&sc, |x| x.2))
     );
     let _ = writeln!(
         s,
         "Pareto front (cost against all three errors at once, rows with B runs): rows {}.",
-        pareto_joint(&sc)
-            .iter()
-            .map(|i| (i + 1).to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
+        rows_of(pareto_joint(&sc))
     );
     s
 }
