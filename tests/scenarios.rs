@@ -133,6 +133,12 @@ fn out_of_range_values_point_at_their_field() {
         (line, field.as_deref()),
         (8, Some("step.particle_iterations"))
     );
+    let text = BASE.replace(
+        "record_interval: 0.05,",
+        "step: (time_scaling: Physical(reference_dt: -1.0)),",
+    );
+    let (_, _, field, _) = error_of(&text);
+    assert_eq!(field.as_deref(), Some("step.time_scaling.reference_dt"));
     // The solver settings are the step's, not the water's.
     let text = BASE.replace("groups: 2)", "groups: 2, water: (mode: Parallel))");
     let (_, _, field, _) = error_of(&text);

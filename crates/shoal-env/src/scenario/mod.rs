@@ -193,7 +193,11 @@ impl Scenario {
         finite("source", self.source.x + self.source.y, self.source)?;
         self.step
             .validate_for(self.environment.has_fluid())
-            .map_err(|e| relocate(e, "StepSettings", "step"))?;
+            .map_err(|e| {
+                // The time scaling is the particle crate's type and names itself so.
+                let e = relocate(e, "StepSettings", "step");
+                relocate_invalid(e, "ParticleSystemDef", "step")
+            })?;
         if self.steps() == 0 {
             return Err(invalid(
                 "duration",
