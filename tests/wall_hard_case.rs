@@ -19,7 +19,7 @@
 //! runs scatter.
 
 use glam::Vec2;
-use shoal_env::{Simulation, StepSettings, SwimmerSpec, Tank, TankDef};
+use shoal_env::{Environment, Simulation, StepSettings, Swimmer, SwimmerSpec, Tank, TankDef};
 use shoal_particles::SolverMode;
 use shoal_swimmers::jet::{JetController, JetSwimmerDef};
 use shoal_swimmers::StrokeShape;
@@ -40,13 +40,15 @@ fn wall_run(
     mode: SolverMode,
     seconds: f64,
 ) -> (f32, f32, f32) {
-    let mut def = TankDef {
+    let def = TankDef {
         side,
         ..TankDef::default()
     };
-    def.water.mode = mode;
     let env = Box::new(Tank::new(def).unwrap());
-    let settings = StepSettings::default();
+    let settings = StepSettings {
+        particle_mode: mode,
+        ..StepSettings::default()
+    };
     let source = Vec2::new(100.0, 0.0);
     let mut sim = Simulation::new(spec, center, heading, env, source, settings).unwrap();
     let along = Vec2::from_angle(heading);
@@ -174,17 +176,16 @@ fn spinning_swimmer_in_a_corner_stays_bounded() {
 fn the_wall_kick_needs_no_water() {
     let spec = sync_gait();
     let settings = StepSettings::default();
-    let env = Box::new(shoal_env::NoFluid);
+    let env = Box::new(WallsOnly);
     let source = Vec2::new(100.0, 0.0);
     let start = Vec2::new(4.0 - 1.4, 0.0);
     let mut sim = Simulation::new(&spec, start, 0.0, env, source, settings).unwrap();
-    shoal_env::tank::build_walls(&mut sim.world, Vec2::ZERO, 8.0, 1.0).unwrap();
-    let bodies = sim.swimmer.bodies();
+    let bodies = sim.swimmer().bodies();
     let mut peak = 0.0f32;
     for _ in 0..300 {
         sim.run(10).unwrap();
         let (m, p) = bodies.iter().fold((0.0, Vec2::ZERO), |(m, p), &b| {
-            let body = sim.world.body(b);
+            let body = sim.world().body(b);
             (m + body.mass(), p + body.mass() * body.linear_velocity())
         });
         peak = peak.max((p / m).length());
@@ -206,15 +207,21 @@ fn the_wall_kick_needs_no_water() {
 fn the_wall_kick_is_the_rigid_contact() {
     use shoal_particles::RigidCoupling;
     for mode in [SolverMode::LiquidfunOrder, SolverMode::Parallel] {
-        let mut def = TankDef {
+        let def = TankDef {
             side: 8.0,
             ..TankDef::default()
         };
-        def.water.mode = mode;
-        let env = Box::new(Tank::new(def).unwrap());
-        let (s, source) = (StepSettings::default(), Vec2::new(100.0, 0.0));
-        let mut sim = Simulation::new(&sync_gait(), Vec2::ZERO, 0.0, env, source, s).unwrap();
-        let bodies = sim.swimmer.bodies();
+        let mut tank = Tank::new(def).unwrap();
+        let s = StepSettings {
+            particle_mode: mode,
+            ..StepSettings::default()
+        };
+        let source = Vec2::new(100.0, 0.0);
+        // The simulation's parts, to read the momentum between its stages.
+        let mut world = shoal_rigid::World::new(Vec2::ZERO);
+        let mut swimmer = Swimmer::build(&sync_gait(), &mut world, Vec2::ZERO, 0.0).unwrap();
+        tank.setup(&mut world, &swimmer, &s).unwrap();
+        let bodies = swimmer.bodies();
         let mut coupling = RigidCoupling::new();
         let momentum = |w: &shoal_rigid::World| -> Vec2 {
             bodies
@@ -228,18 +235,17 @@ fn the_wall_kick_is_the_rigid_contact() {
         // chaotic run is enough to move the contact by a few strokes).
         for i in 0..4200u32 {
             let t = i as f32 * s.dt;
-            sim.swimmer
-                .control(&mut sim.world, source, t, s.dt)
-                .unwrap();
-            let p0 = momentum(&sim.world);
-            let step = sim.world.begin_step(s.dt, 1, 1).unwrap();
-            let fluid = sim.environment.fluid_mut().unwrap();
-            coupling.gather(&sim.world, fluid);
+            swimmer.control(&mut world, source, t, s.dt).unwrap();
+            tank.prepare_step(&mut world, &swimmer, s.dt).unwrap();
+            let p0 = momentum(&world);
+            let step = world.begin_step(s.dt, 1, 1).unwrap();
+            let fluid = tank.fluid_mut().unwrap();
+            coupling.gather(&world, fluid);
             fluid.step(s.dt, &mut coupling.bodies).unwrap();
-            coupling.write_back(&mut sim.world).unwrap();
-            let p1 = momentum(&sim.world);
-            sim.world.finish_step(&step);
-            let p2 = momentum(&sim.world);
+            coupling.write_back(&mut world).unwrap();
+            let p1 = momentum(&world);
+            world.finish_step(&step);
+            let p2 = momentum(&world);
             let (fluid_dp, rigid_dp) = ((p1 - p0).length(), (p2 - p1).length());
             if t > 0.7 {
                 fluid_max = fluid_max.max(fluid_dp);
@@ -258,5 +264,41 @@ fn the_wall_kick_is_the_rigid_contact() {
             rigid_max > 10.0 * fluid_max,
             "{mode:?}: rigid impulse {rigid_max} N s against the fluid's {fluid_max} N s"
         );
+    }
+}
+
+/// The 8 m tank's walls and no water.
+struct WallsOnly;
+
+impl Environment for WallsOnly {
+    fn name(&self) -> &'static str {
+        "walls_only"
+    }
+
+    fn setup(
+        &mut self,
+        world: &mut shoal_rigid::World,
+        _swimmer: &Swimmer,
+        _step: &StepSettings,
+    ) -> shoal_env::EnvResult<()> {
+        shoal_env::tank::build_walls(world, Vec2::ZERO, 8.0, 1.0)?;
+        Ok(())
+    }
+
+    fn prepare_step(
+        &mut self,
+        _world: &mut shoal_rigid::World,
+        _swimmer: &Swimmer,
+        _dt: f32,
+    ) -> shoal_env::EnvResult<()> {
+        Ok(())
+    }
+
+    fn fluid(&self) -> Option<&shoal_particles::ParticleSystem> {
+        None
+    }
+
+    fn fluid_mut(&mut self) -> Option<&mut shoal_particles::ParticleSystem> {
+        None
     }
 }
