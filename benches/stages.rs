@@ -29,7 +29,7 @@ type Read = fn(&StageTimes) -> f64;
 
 const STAGES: [(&str, Read); 6] = [
     ("sort", |t| t.sort),
-    ("contacts", |t| t.contacts + t.body_contacts),
+    ("contacts", |t| t.contacts),
     ("weight", |t| t.weight),
     ("pressure", |t| t.pressure),
     ("damping", |t| t.damping),

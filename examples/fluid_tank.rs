@@ -86,8 +86,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(t) = system.stage_times() {
         let per = |x: f64| x * 1e3 / args.steps.max(1) as f64;
         eprintln!(
-            "stages ms/step: sort {:.3} contacts {:.3} body_contacts {:.3} weight {:.3} pressure {:.3} damping {:.3} collision+integrate {:.3}",
-            per(t.sort), per(t.contacts), per(t.body_contacts), per(t.weight), per(t.pressure), per(t.damping), per(t.collision)
+            "stages ms/step: sort {:.3} contacts {:.3} weight {:.3} pressure {:.3} damping {:.3} collision+integrate {:.3}",
+            per(t.sort), per(t.contacts), per(t.weight), per(t.pressure), per(t.damping), per(t.collision)
         );
     }
     times.sort_by(f64::total_cmp);

@@ -9,8 +9,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use glam::Vec2;
-use shoal_particles::grid::{find_contacts_sorted, NeighbourGrid};
-use shoal_particles::math::inv_sqrt;
+use shoal_particles::internals::{find_contacts_sorted, inv_sqrt, NeighbourGrid};
 use shoal_particles::{scenes, SolverMode};
 use std::time::Duration;
 

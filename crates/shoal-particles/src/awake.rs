@@ -17,6 +17,7 @@ static STEPPING: AtomicUsize = AtomicUsize::new(0);
 /// Steps so far that ran with a second worker kept awake.
 static KEPT_AWAKE: AtomicUsize = AtomicUsize::new(0);
 
+#[cfg(feature = "bench-internals")]
 /// How many particle steps in this process so far ran with a second worker kept awake through
 /// their serial gaps (a diagnostic: a step shares the pool with other steps, or runs on a
 /// one-thread pool, without it).
@@ -24,6 +25,7 @@ pub fn steps_with_awake_worker() -> usize {
     KEPT_AWAKE.load(Ordering::Relaxed)
 }
 
+#[cfg(feature = "bench-internals")]
 /// Forks of steps so far whose second half the other thread of a two-thread pool took from
 /// `join`'s hand-off slot (a diagnostic, like [`steps_with_awake_worker`]).
 pub fn hand_offs_taken() -> usize {
@@ -53,6 +55,15 @@ struct Finish<'a>(&'a AtomicBool);
 impl Drop for Finish<'_> {
     fn drop(&mut self) {
         self.0.store(true, Ordering::Release);
+    }
+}
+
+/// [`with_awake_worker`] if `on` (`ParticleSystemDef::keep_worker_awake`), else `step()`.
+pub(crate) fn with_awake_worker_if<R: Send>(on: bool, step: impl FnOnce() -> R + Send) -> R {
+    if on {
+        with_awake_worker(step)
+    } else {
+        step()
     }
 }
 

@@ -50,6 +50,12 @@ pub struct ParticleSystemDef {
     pub iterations: u32,
     /// Contact-stage ordering.
     pub mode: SolverMode,
+    /// Fast mode only: keep a second rayon worker spinning through the step's serial gaps, so
+    /// that it takes the next parallel region at once instead of being woken (default true).
+    /// It takes effect only while one step runs in the process on a pool of two or more
+    /// threads; it changes who runs the work, never a result. Costs a core spinning for the
+    /// whole step: turn it off when other work shares the machine's cores.
+    pub keep_worker_awake: bool,
     /// How pressure, damping and the velocity limit depend on the step: liquidfun's per-step
     /// rules (default), or the fluid of a reference step at any finer step (see
     /// [`crate::time_scaling`]).
@@ -67,6 +73,7 @@ impl Default for ParticleSystemDef {
             max_count: 0,
             iterations: 1,
             mode: SolverMode::default(),
+            keep_worker_awake: true,
             time_scaling: TimeScaling::PerStep,
         }
     }

@@ -7,6 +7,7 @@
 //! keeps working (10 km from the origin is 40,000 d), where liquidfun's 32-bit tags wrap.
 //! The contact search over the sorted keys is in `search.rs`.
 
+use crate::contact::Contact;
 use glam::Vec2;
 use rayon::prelude::*;
 
@@ -18,21 +19,6 @@ pub(crate) const RIGHT: u64 = 256;
 pub(crate) const BOTTOM_LEFT: u64 = (1 << 32) - 256;
 /// Key offset of the next row, one diameter to the right.
 pub(crate) const BOTTOM_RIGHT: u64 = (1 << 32) + 256;
-
-/// A particle–particle contact. `a` precedes `b` in key order; `normal` points from `a` to `b`.
-/// `repr(C)`: the AVX-512 search writes whole records (`search/avx512.rs`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C)]
-pub struct Contact {
-    /// Slot of the first particle.
-    pub a: u32,
-    /// Slot of the second particle.
-    pub b: u32,
-    /// `1 - distance/d`, with liquidfun's fast inverse square root.
-    pub weight: f32,
-    /// `(p_b - p_a) · b2InvSqrt(|p_b - p_a|²)` (not exactly unit length; zero for twins).
-    pub normal: Vec2,
-}
 
 /// Row of a scaled coordinate (`y/d`), as liquidfun's `(uint32)(y + 2048)` inside its window.
 #[inline]
@@ -74,7 +60,7 @@ fn key_row(key: u64) -> i64 {
 /// The sorted keys of the current step, the strips and the contact lists.
 #[derive(Default)]
 pub(crate) struct Grid {
-    /// Key of each slot, ascending (valid after [`Grid::sort`] and the matching permutation).
+    /// Key of each slot, ascending (valid after a sort and the matching permutation).
     pub keys: Vec<u64>,
     /// `(key, old slot)` pairs in sorted order: the old slot of each new slot.
     pub order: Vec<(u64, u32)>,
@@ -102,63 +88,52 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
-    /// Computes keys of live particles and sorts them into `order` (then
-    /// [`Grid::extract_keys`] fills `keys`). Ties are broken by the previous slot,
-    /// i.e. a stable sort of the previous order (liquidfun keeps proxies in their last sorted
-    /// order too, but its `std::sort` is unstable, so tie order can differ from it).
-    ///
-    /// With `liquidfun_ties`, the sort is libstdc++'s introsort on the key alone, so ties land
-    /// where liquidfun puts them.
-    pub fn sort(
-        &mut self,
-        pos: &[Vec2],
-        zombie: &[bool],
-        inv_d: f32,
-        parallel: bool,
-        liquidfun_ties: bool,
-    ) {
+    /// The reference pipeline's sort: keys of live particles sorted into `order` by
+    /// libstdc++'s introsort on the key alone, so ties land where liquidfun's `std::sort`
+    /// puts them (then `Particles::permute` fills `keys`).
+    pub fn sort_liquidfun(&mut self, pos: &[Vec2], zombie: &[bool], inv_d: f32) {
+        self.order_ready = false;
+        self.order.clear();
+        let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
+        let live = |(i, _): &(usize, &Vec2)| !zombie[*i];
+        self.order
+            .extend(pos.iter().enumerate().filter(live).map(key));
+        crate::introsort::std_sort(&mut self.order);
+    }
+
+    /// The fast pipeline's sort: keys of live particles sorted into `order`, in parallel.
+    /// Ties are broken by the previous slot, i.e. a stable sort of the previous order
+    /// (liquidfun keeps proxies in their last sorted order too, but its `std::sort` is
+    /// unstable, so tie order can differ from it). When the last damping pass left the keys
+    /// (`order_ready`), only the pairs out of place across its ranges move.
+    pub fn sort_fast(&mut self, pos: &[Vec2], zombie: &[bool], inv_d: f32) {
         let ready = std::mem::take(&mut self.order_ready);
         let any_zombie = zombie.iter().any(|&z| z);
-        if ready && !liquidfun_ties && self.order.len() <= pos.len() {
+        if ready && self.order.len() <= pos.len() {
             self.sort_ready(pos, zombie, inv_d, any_zombie);
             return;
         }
         self.order.clear();
-        let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
         if any_zombie {
+            let key = |(i, p): (usize, &Vec2)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32);
+            let live = |(i, _): &(usize, &Vec2)| !zombie[*i];
             self.order
-                .extend(pos.iter().enumerate().filter(|(i, _)| !zombie[*i]).map(key));
-        } else if parallel && !liquidfun_ties {
-            // Keys and the chunk sorts in one parallel pass (one worker wake-up).
-            self.order.resize(pos.len(), (0, 0));
-            let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
-            if !(chunks_ok && join_sorted_chunks(&mut self.order, SORT_CHUNK)) {
+                .extend(pos.iter().enumerate().filter(live).map(key));
+            if !par_nearly_sorted(&mut self.order) {
                 // (key, old slot) pairs are unique, so every sort gives the same order.
                 self.order.par_sort_unstable();
             }
             return;
-        } else if parallel {
-            self.order.par_extend(pos.par_iter().enumerate().map(key));
-        } else {
-            self.order.extend(pos.iter().enumerate().map(key));
         }
-        if liquidfun_ties {
-            crate::introsort::std_sort(&mut self.order);
-        } else if !(if parallel {
-            par_nearly_sorted(&mut self.order)
-        } else {
-            nearly_sorted_insertion(&mut self.order)
-        }) {
-            // (key, old slot) pairs are unique, so every sort gives the same order.
-            if parallel {
-                self.order.par_sort_unstable();
-            } else {
-                self.order.sort_unstable();
-            }
+        // Keys and the chunk sorts in one parallel pass (one worker wake-up).
+        self.order.resize(pos.len(), (0, 0));
+        let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
+        if !(chunks_ok && join_sorted_chunks(&mut self.order, SORT_CHUNK)) {
+            self.order.par_sort_unstable();
         }
     }
 
-    /// [`Grid::sort`] when the last damping pass left `order` sorted by ranges: drops the
+    /// [`Grid::sort_fast`] when the last damping pass left `order` sorted by ranges: drops the
     /// destroyed particles (the ranges stay sorted), joins the ranges at their boundaries (only
     /// pairs out of place across them move), and merges in the particles created since, sorted.
     fn sort_ready(&mut self, pos: &[Vec2], zombie: &[bool], inv_d: f32, any_zombie: bool) {
@@ -451,47 +426,6 @@ fn insert_back(v: &mut [(u64, u32)], i: usize, budget: &mut usize) -> bool {
     }
     *budget -= moved;
     true
-}
-
-/// Stand-alone neighbour search with sorted cell keys (for benchmarks and tools): every pair
-/// closer than `diameter`, in liquidfun's order over the key-sorted particles; `a` and `b` of
-/// the returned contacts index `sorted`, which receives the positions in key order.
-pub fn find_contacts_sorted(
-    positions: &[Vec2],
-    diameter: f32,
-    grid: &mut NeighbourGrid,
-    sorted: &mut Vec<Vec2>,
-) -> usize {
-    let inv_d = 1.0 / diameter;
-    let g = &mut grid.0;
-    g.order.clear();
-    g.order.extend(
-        positions
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (key_of_scaled(inv_d * p.x, inv_d * p.y), i as u32)),
-    );
-    if !nearly_sorted_insertion(&mut g.order) {
-        g.order.sort_unstable();
-    }
-    g.keys.clear();
-    g.keys.extend(g.order.iter().map(|&(k, _)| k));
-    sorted.clear();
-    sorted.extend(g.order.iter().map(|&(_, i)| positions[i as usize]));
-    g.build_strips();
-    g.find_contacts(sorted, inv_d, diameter * diameter, false);
-    g.contact_count()
-}
-
-/// Reusable buffers of [`find_contacts_sorted`].
-#[derive(Default)]
-pub struct NeighbourGrid(Grid);
-
-impl NeighbourGrid {
-    /// The contacts of the last search.
-    pub fn contacts(&self) -> impl Iterator<Item = &Contact> {
-        self.0.contacts()
-    }
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@
 //! operations of [`damp_pair`] in its list's order, so the result is bit for bit that of the
 //! lists run one after another.
 
-use crate::grid::Contact;
+use crate::contact::Contact;
 use crate::math::{b2_max, b2_min};
 use glam::Vec2;
 
@@ -56,7 +56,7 @@ pub(crate) fn damp_lists(
 #[cfg(target_arch = "x86_64")]
 mod sse {
     use super::LANES;
-    use crate::grid::Contact;
+    use crate::contact::Contact;
     use glam::Vec2;
     use std::arch::x86_64::*;
 

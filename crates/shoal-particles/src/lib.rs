@@ -24,16 +24,20 @@
 //! Units are SI: metres, kilograms (densities per m², this is 2D), seconds.
 
 mod awake;
-pub use awake::{hand_offs_taken, steps_with_awake_worker};
 pub mod bodies;
 pub mod config;
+mod contact;
 pub mod coupling;
 pub mod error;
-pub mod grid;
+mod fused;
+mod grid;
 pub mod group;
+#[cfg(feature = "bench-internals")]
+pub mod internals;
 mod introsort;
 mod lanes;
-pub mod math;
+mod math;
+mod pool;
 pub mod rigid_coupling;
 pub mod scenes;
 mod search;
@@ -45,10 +49,11 @@ pub mod time_scaling;
 
 pub use bodies::{FluidBodies, FluidBody, FluidBodyDesc, FluidFixture};
 pub use config::{ParticleSystemDef, SolverMode};
+pub use contact::Contact;
 pub use coupling::BodyContact;
 pub use error::{ParticleError, ParticleResult};
-pub use grid::Contact;
 pub use group::{GroupId, ParticleGroupDef};
+pub use pool::on_worker;
 pub use rigid_coupling::{step_coupled, CoupledStepError, RigidCoupling};
 pub use storage::ParticleHandle;
 pub use system::{ParticleSystem, StageTimes, NO_GROUP};

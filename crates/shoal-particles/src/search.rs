@@ -2,7 +2,8 @@
 //! neighbours in its row and the neighbours one row up between one diameter left and right,
 //! tested with `AddContact`'s exact float operations (four candidates at a time with SSE2).
 
-use crate::grid::{Contact, Grid, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
+use crate::contact::Contact;
+use crate::grid::{Grid, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
 use crate::math::inv_sqrt;
 use glam::Vec2;
 use rayon::prelude::*;

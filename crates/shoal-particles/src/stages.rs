@@ -1,83 +1,30 @@
-//! The velocity stages of one sub-step for plain water, in liquidfun's order (docs/liquidfun-algorithm.md §2,
-//! §4, §6): weights, pending force, gravity, pressure, damping, velocity limit, integration.
+//! liquidfun's velocity and position stages of one sub-step for plain water, one function per
+//! stage, each doing its loops in liquidfun's order (docs/liquidfun-algorithm.md §2, §4, §6):
+//! the reference pipeline (`system/reference.rs`) calls them one after another. The fast
+//! pipeline fuses them into fewer passes (`fused`); the loops over body contacts are shared.
 
-use crate::bodies::{FluidBody, FluidFixture};
-use crate::config::{SolverMode, StepConsts, MIN_PARTICLE_WEIGHT};
-use crate::coupling::{BodyContact, NearFixtures, NearPass};
-use crate::grid::{key_of_scaled, nearly_sorted_insertion, Contact, Grid};
+use crate::bodies::FluidBody;
+use crate::config::{StepConsts, MIN_PARTICLE_WEIGHT};
+use crate::contact::Contact;
+use crate::coupling::BodyContact;
+use crate::grid::Grid;
 use crate::math::{b2_max, b2_min};
 use crate::storage::Particles;
-use crate::strips::{for_parity, Aux, Cut};
 use glam::Vec2;
-use rayon::prelude::*;
-use shoal_rigid::Aabb;
 
 /// Runs `f(contact, &mut data[a], &mut data[b])` over each particle contact in liquidfun's
-/// list order (the parallel mode's passes are `solve_pressure_chunked`, the weighted search
-/// and [`parity_pass_then`]).
+/// list order.
 fn contact_pass<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(grid: &Grid, data: &mut [T], f: F) {
     for list in &grid.strip_contacts[..grid.strip_count()] {
         run_list(list, 0, data, &f);
     }
 }
 
-/// The parallel mode's contact pass: `run(lists, first_slot, slots)` runs the contact lists
-/// of one parity job's strips (over disjoint particles; `slots` holds them all) in strip
-/// parity phases cut by `cut`, then `finish(first_slot, data, aux)` runs on every particle
-/// once no contact touches it any more, while its rows are still in cache (`aux` holds more
-/// per-particle arrays as long as `data`, cut like it). `finish` must treat particles
-/// independently; it is called on the slots of each odd-strip job.
-fn parity_pass_then<T, A, B, C, R, G>(
-    grid: &Grid,
-    data: &mut [T],
-    (a, b, c): Aux<'_, A, B, C>,
-    cut: Cut,
-    run: R,
-    finish: G,
-) where
-    T: Send,
-    A: Send,
-    B: Send,
-    C: Send,
-    R: Fn([&[Contact]; crate::strips::MAX_STREAMS], usize, &mut [T]) + Sync,
-    G: Fn(usize, &mut [T], Aux<'_, A, B, C>) + Sync,
-{
-    let strips = grid.strip_count();
-    let lists = &grid.strip_contacts;
-    let job = |(s, e): (usize, usize), offset: usize, piece: &mut [T]| {
-        let list = |j: usize| {
-            let t = s + 2 * j;
-            if t < e {
-                &lists[t][..]
-            } else {
-                &[][..]
-            }
-        };
-        run(std::array::from_fn(list), offset, piece);
-    };
-    let bounds = &grid.strip_bounds;
-    let even = |se, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| job(se, offset, piece);
-    for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (0, cut), &even);
-    // A job of odd rows `s, s + 2, ..` holds rows `s .. e`: the even ones were done in the
-    // first phase and their last contacts (from the row below) are in this job, so all of
-    // them are final when it ends. The first job also holds row 0, final since the first
-    // phase.
-    let odd = |se, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
-        job(se, offset, piece);
-        finish(offset, piece, aux);
-    };
-    if strips < 2 {
-        finish(0, data, (a, b, c));
-        return;
-    }
-    for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (1, cut), &odd);
-}
-
 /// One contact list in order. Contacts sharing `a` are consecutive and never have `b == a`, so
 /// `data[a]` is kept in a register over its run: the same operations in the same order as
 /// liquidfun's loop, without a store-to-load round trip per contact.
 #[inline(always)]
-fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
+pub(crate) fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
     list: &[Contact],
     offset: usize,
     data: &mut [T],
@@ -93,96 +40,6 @@ fn run_list<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
             i += 1;
         }
         data[a as usize - offset] = va;
-    }
-}
-
-/// Two contact lists over disjoint particles, interleaved so their dependency chains overlap.
-/// Because no particle appears in both, the result equals running one list after the other.
-#[inline(always)]
-fn run_two<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
-    l1: &[Contact],
-    l2: &[Contact],
-    offset: usize,
-    data: &mut [T],
-    f: &F,
-) {
-    let n = l1.len().min(l2.len());
-    if n > 0 {
-        let (mut a1, mut a2) = (l1[0].a as usize - offset, l2[0].a as usize - offset);
-        let (mut v1, mut v2) = (data[a1], data[a2]);
-        for (c1, c2) in l1[..n].iter().zip(&l2[..n]) {
-            let n1 = c1.a as usize - offset;
-            if n1 != a1 {
-                data[a1] = v1;
-                a1 = n1;
-                v1 = data[a1];
-            }
-            f(c1, &mut v1, &mut data[c1.b as usize - offset]);
-            let n2 = c2.a as usize - offset;
-            if n2 != a2 {
-                data[a2] = v2;
-                a2 = n2;
-                v2 = data[a2];
-            }
-            f(c2, &mut v2, &mut data[c2.b as usize - offset]);
-        }
-        data[a1] = v1;
-        data[a2] = v2;
-    }
-    run_list(&l1[n..], offset, data, f);
-    run_list(&l2[n..], offset, data, f);
-}
-
-/// Four contact lists over disjoint particles, interleaved (see [`run_two`]); the lists left
-/// over once the shortest ends go on two at a time, longest first.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // one index walks four lists in step
-fn run_four<T: Copy, F: Fn(&Contact, &mut T, &mut T)>(
-    l: [&[Contact]; 4],
-    offset: usize,
-    data: &mut [T],
-    f: &F,
-) {
-    let n = l.iter().map(|x| x.len()).min().unwrap_or(0);
-    if n > 0 {
-        let mut a = l.map(|x| x[0].a as usize - offset);
-        let mut v = a.map(|i| data[i]);
-        for i in 0..n {
-            let c = [&l[0][i], &l[1][i], &l[2][i], &l[3][i]];
-            for k in 0..4 {
-                let next = c[k].a as usize - offset;
-                if next != a[k] {
-                    data[a[k]] = v[k];
-                    a[k] = next;
-                    v[k] = data[next];
-                }
-                f(c[k], &mut v[k], &mut data[c[k].b as usize - offset]);
-            }
-        }
-        for k in 0..4 {
-            data[a[k]] = v[k];
-        }
-    }
-    let mut rest = l.map(|x| &x[n..]);
-    rest.sort_unstable_by_key(|x| std::cmp::Reverse(x.len()));
-    run_two(rest[0], rest[1], offset, data, f);
-    run_two(rest[2], rest[3], offset, data, f);
-}
-
-/// Per-particle loop, parallel in the parallel mode (order-independent).
-fn each_particle<A: Send, B: Sync>(
-    mode: SolverMode,
-    a: &mut [A],
-    b: &[B],
-    f: impl Fn(&mut A, &B) + Sync + Send,
-) {
-    match mode {
-        SolverMode::LiquidfunOrder => a.iter_mut().zip(b).for_each(|(x, y)| f(x, y)),
-        SolverMode::Parallel => a
-            .par_iter_mut()
-            .with_min_len(1024)
-            .zip(b.par_iter())
-            .for_each(|(x, y)| f(x, y)),
     }
 }
 
@@ -205,62 +62,25 @@ pub(crate) fn pressure_fn(k: &StepConsts) -> impl Fn(f32) -> f32 + Copy + Sync {
     move |w: f32| b2_min(ppw * b2_max(0.0, w - MIN_PARTICLE_WEIGHT), max_p)
 }
 
-/// Adds body-contact weights to weights already holding the particle-contact sums, and
-/// recomputes the pressures of the particles they touch (the parallel mode computes the
-/// others as the weights are summed).
-pub(crate) fn add_body_weights(parts: &mut Particles, bcs: &[BodyContact], k: &StepConsts) {
-    for bc in bcs {
-        parts.weight[bc.particle as usize] += bc.weight;
-    }
-    let pressure_of = pressure_fn(k);
-    for bc in bcs {
-        let a = bc.particle as usize;
-        parts.pressure[a] = pressure_of(parts.weight[a]);
-    }
-}
-
-/// The fast mode's `SolveGravity`, run alongside the contact search (which does not read
-/// velocities). Its `SolveForce` ran before it, in the renumbering (`Particles::permute`).
-pub(crate) fn solve_gravity_parallel(vel: &mut [Vec2], k: &StepConsts) {
-    let g = k.gravity_dv;
-    if g != Vec2::ZERO {
-        vel.iter_mut().for_each(|v| *v += g);
-    }
-}
-
 /// `SolveForce`: the pending force (user forces and `SolveCollision`'s parked velocity).
-pub(crate) fn solve_force(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+pub(crate) fn solve_force(parts: &mut Particles, k: &StepConsts) {
     if !parts.has_force {
         return;
     }
     let velocity_per_force = k.dt * k.particle_inv_mass;
-    let (vel, force) = (&mut parts.vel, &mut parts.force);
-    match mode {
-        SolverMode::LiquidfunOrder => {
-            for (v, f) in vel.iter_mut().zip(force.iter_mut()) {
-                *v += velocity_per_force * *f;
-                *f = Vec2::ZERO;
-            }
-        }
-        SolverMode::Parallel => vel
-            .par_iter_mut()
-            .with_min_len(1024)
-            .zip(force.par_iter_mut())
-            .for_each(|(v, f)| {
-                *v += velocity_per_force * *f;
-                *f = Vec2::ZERO;
-            }),
+    for (v, f) in parts.vel.iter_mut().zip(parts.force.iter_mut()) {
+        *v += velocity_per_force * *f;
+        *f = Vec2::ZERO;
     }
     parts.has_force = false;
 }
 
 /// `SolveGravity` (skipped at zero gravity).
-pub(crate) fn solve_gravity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+pub(crate) fn solve_gravity(parts: &mut Particles, k: &StepConsts) {
     let g = k.gravity_dv;
-    if g == Vec2::ZERO {
-        return;
+    if g != Vec2::ZERO {
+        parts.vel.iter_mut().for_each(|v| *v += g);
     }
-    each_particle(mode, &mut parts.vel, &parts.weight, |v, _| *v += g);
 }
 
 /// `SolvePressure`: per-particle pressure from the weight excess, body contacts first (the wall
@@ -271,25 +91,13 @@ pub(crate) fn solve_pressure(
     bcs: &[BodyContact],
     bodies: &mut [FluidBody],
     k: &StepConsts,
-    mode: SolverMode,
 ) {
-    let ppw = k.pressure_per_weight;
     let pressure_of = pressure_fn(k);
-    if mode == SolverMode::Parallel {
-        return solve_pressure_chunked(parts, grid, bcs, bodies, k);
-    }
     for (h, &w) in parts.pressure.iter_mut().zip(&parts.weight) {
         *h = pressure_of(w);
     }
+    body_pressure(parts, bcs, bodies, k);
     let vpp = k.velocity_per_pressure;
-    for bc in bcs {
-        let a = bc.particle as usize;
-        let p = parts.pos[a];
-        let h = parts.pressure[a] + ppw * bc.weight;
-        let f = vpp * bc.weight * bc.mass * h * bc.normal;
-        parts.vel[a] -= k.particle_inv_mass * f;
-        bodies[bc.body as usize].apply_linear_impulse(f, p);
-    }
     let h = &parts.pressure;
     contact_pass(grid, &mut parts.vel, |c, va, vb| {
         let f = vpp * c.weight * (h[c.a as usize] + h[c.b as usize]) * c.normal;
@@ -298,142 +106,53 @@ pub(crate) fn solve_pressure(
     });
 }
 
-/// The fast mode's `SolvePressure` (the pressures are already computed, see
-/// [`add_body_weights`]). A pair's impulse depends on pressures only, never on the
-/// velocities, so all rows run at once in fixed `strips::CHUNK`-row jobs (see
-/// `for_chunks`): impulses into the next job's first row go to a carry added afterwards,
-/// which fixes every velocity's summation order whatever the thread count.
-fn solve_pressure_chunked(
+/// `SolvePressure`'s body-contact loop (the pressures already computed).
+pub(crate) fn body_pressure(
     parts: &mut Particles,
-    grid: &Grid,
     bcs: &[BodyContact],
     bodies: &mut [FluidBody],
     k: &StepConsts,
 ) {
     let (ppw, vpp) = (k.pressure_per_weight, k.velocity_per_pressure);
-    let h = &parts.pressure[..];
     for bc in bcs {
         let a = bc.particle as usize;
         let p = parts.pos[a];
-        let h = h[a] + ppw * bc.weight;
+        let h = parts.pressure[a] + ppw * bc.weight;
         let f = vpp * bc.weight * bc.mass * h * bc.normal;
         parts.vel[a] -= k.particle_inv_mass * f;
         bodies[bc.body as usize].apply_linear_impulse(f, p);
     }
-    let bounds = &grid.strip_bounds;
-    let strips = grid.strip_count();
-    let lists = &grid.strip_contacts;
-    let carry = &mut parts.scratch_vec2;
-    carry.resize(h.len(), Vec2::ZERO);
-    let job = |piece: crate::strips::ChunkPiece<'_, Vec2, (), ()>| {
-        let (v, carry, off) = (piece.data, piece.carry, piece.offset);
-        let end = off + v.len();
-        let last = piece.lists.len() - 1;
-        for j in 0..piece.lists.len() {
-            let s = piece.strip + j;
-            let list = &lists[s][..];
-            let push =
-                move |c: &Contact, ha: f32| vpp * c.weight * (ha + h[c.b as usize]) * c.normal;
-            if j == last && !carry.is_empty() {
-                let next = (bounds[(s + 2).min(strips)] as usize) - end;
-                carry[..next].fill(Vec2::ZERO);
-                run_split(
-                    list,
-                    off,
-                    v,
-                    |a| h[a],
-                    |c, ha, va, v| {
-                        let f = push(c, ha);
-                        *va -= f;
-                        let b = c.b as usize;
-                        if b < end {
-                            v[b - off] += f;
-                        } else {
-                            carry[b - end] += f;
-                        }
-                    },
-                );
-            } else {
-                run_split(
-                    list,
-                    off,
-                    v,
-                    |a| h[a],
-                    |c, ha, va, v| {
-                        let f = push(c, ha);
-                        *va -= f;
-                        v[c.b as usize - off] += f;
-                    },
-                );
-            }
-        }
-    };
-    // Unit entries: the jobs only need to know their rows (a `Vec<()>` never allocates).
-    let (mut rows, mut units) = (vec![(); strips], vec![(); h.len()]);
-    let vel = &mut parts.vel;
-    crate::strips::for_chunks(vel, &mut units, carry, &mut rows, bounds, &job);
-    let carry = &*carry;
-    let add_carry = |lo: usize, v: &mut [Vec2], _: &mut [()]| {
-        for (v, c) in v.iter_mut().zip(&carry[lo..]) {
-            *v += *c;
-        }
-    };
-    crate::strips::for_carried_strips(vel, &mut units, bounds, &add_carry);
-}
-
-/// [`run_list`] where `f(contact, of_a(a), &mut data[a], data)` updates the `b` side itself
-/// (`of_a` is evaluated once per run of contacts sharing `a`).
-#[inline(always)]
-fn run_split<T: Copy, U: Copy>(
-    list: &[Contact],
-    offset: usize,
-    data: &mut [T],
-    of_a: impl Fn(usize) -> U,
-    mut f: impl FnMut(&Contact, U, &mut T, &mut [T]),
-) {
-    let mut i = 0;
-    while i < list.len() {
-        let a = list[i].a;
-        let mut va = data[a as usize - offset];
-        let ua = of_a(a as usize);
-        while i < list.len() && list[i].a == a {
-            f(&list[i], ua, &mut va, data);
-            i += 1;
-        }
-        data[a as usize - offset] = va;
-    }
-}
-
-/// What the parallel mode's damping pass needs to end the sub-step (see [`solve_damping`]).
-pub(crate) struct EndOfStep<'a> {
-    pub near: &'a NearFixtures,
-    pub fixtures: &'a [FluidFixture],
-    pub first_iteration: bool,
-    /// Receives `(key, slot)` of every particle at its new position, sorted within each
-    /// range `finish` handles; `order_ready` is left true if all of them are.
-    pub order: &'a mut [(u64, u32)],
-    pub order_ready: &'a mut bool,
-    /// How the phases are cut into jobs (`strips::Cut::for_strips`).
-    pub cut: Cut,
 }
 
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
 /// approaching normal velocity by `max(strength · w, min(|vn|/v_c, 0.5))`.
-///
-/// The parallel mode goes on in the same pass with `LimitVelocity`, the swept box of
-/// `SolveCollision` (returned), the position update of the particles not `near` a fixture,
-/// and `SolveCollision` and the position update of the others (see `NearPass`; the few it
-/// defers are left to `collide_deferred`).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve_damping(
     parts: &mut Particles,
     grid: &Grid,
     bcs: &[BodyContact],
     bodies: &mut [FluidBody],
     k: &StepConsts,
-    mode: SolverMode,
-    end: EndOfStep<'_>,
-) -> Option<Aabb> {
+) {
+    body_damping(parts, bcs, bodies, k);
+    let (lin, quad) = (k.linear_damping, k.quadratic_damping);
+    contact_pass(grid, &mut parts.vel, |c, va, vb| {
+        let vn = (*vb - *va).dot(c.normal);
+        if vn < 0.0 {
+            let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
+            let f = damping * vn * c.normal;
+            *va += f;
+            *vb -= f;
+        }
+    });
+}
+
+/// `SolveDamping`'s body-contact loop.
+pub(crate) fn body_damping(
+    parts: &mut Particles,
+    bcs: &[BodyContact],
+    bodies: &mut [FluidBody],
+    k: &StepConsts,
+) {
     let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
         let a = bc.particle as usize;
@@ -448,120 +167,27 @@ pub(crate) fn solve_damping(
             body.apply_linear_impulse(-f, p);
         }
     }
-    match mode {
-        SolverMode::LiquidfunOrder => contact_pass(grid, &mut parts.vel, |c, va, vb| {
-            let vn = (*vb - *va).dot(c.normal);
-            if vn < 0.0 {
-                let damping = b2_max(lin * c.weight, b2_min(-quad * vn, 0.5));
-                let f = damping * vn * c.normal;
-                *va += f;
-                *vb -= f;
-            }
-        }),
-        // Same arithmetic without the unpredictable branch: a separating pair gets f = 0
-        // (which can only turn a -0.0 velocity component into +0.0).
-        // The velocity limit runs in the same pass, on rows no contact touches any more.
-        SolverMode::Parallel => {
-            let cv2 = k.critical_velocity_sq;
-            let damp = |c: &Contact, va: &mut Vec2, vb: &mut Vec2| {
-                crate::lanes::damp_pair(c, va, vb, lin, quad)
-            };
-            // A job's eight lists in SIMD lanes, then what is left of them four at a time.
-            let run = |lists: [&[Contact]; crate::strips::MAX_STREAMS],
-                       offset: usize,
-                       vel: &mut [Vec2]| {
-                let rest = |l: [&[Contact]; 4], offset: usize, vel: &mut [Vec2]| {
-                    run_four(l, offset, vel, &damp)
-                };
-                crate::lanes::damp_lists(lists, offset, vel, lin, quad, rest);
-            };
-            // Then the swept box of `SolveCollision`, the position update of every particle
-            // `SolveCollision` cannot touch (outside every fixture's search box), and for the
-            // others `SolveCollision` itself, then their position update (see `NearPass`).
-            let dt = k.dt;
-            let swept = std::sync::Mutex::new((Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX)));
-            let any_force = std::sync::atomic::AtomicBool::new(false);
-            let near = end.near;
-            let pass = NearPass {
-                flag: &near.flag,
-                windows: &near.windows,
-                fixtures: end.fixtures,
-                bodies,
-                keys: &grid.keys,
-                first_iteration: end.first_iteration,
-                deferred: &near.deferred,
-            };
-            // The next sort's keys, computed here while the new positions are at hand.
-            let (inv_d, unsorted) = (k.inv_diameter, std::sync::atomic::AtomicBool::new(false));
-            let finish = |first: usize, vs: &mut [Vec2], aux: Aux<'_, Vec2, Vec2, (u64, u32)>| {
-                let (ps, fs, order) = aux;
-                let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX));
-                let (mut forced, mut deferred) = (false, false);
-                let flags = &pass.flag[first..first + vs.len()];
-                let each = vs.iter_mut().zip(ps.iter_mut()).zip(fs.iter_mut());
-                for (i, ((((v, p), f), &near), o)) in
-                    each.zip(flags).zip(order.iter_mut()).enumerate()
-                {
-                    limit_one(v, cv2);
-                    let p1 = *p;
-                    let p2 = p1 + dt * *v;
-                    lo = lo.min(p1.min(p2));
-                    hi = hi.max(p1.max(p2));
-                    if !near {
-                        *p = p2;
-                    } else if let Some(any) = pass.collide(first + i, p1, v, f, k) {
-                        forced |= any;
-                        *p = p1 + dt * *v;
-                    } else {
-                        deferred = true;
-                    }
-                    *o = (key_of_scaled(inv_d * p.x, inv_d * p.y), (first + i) as u32);
-                }
-                if deferred || !nearly_sorted_insertion(order) {
-                    unsorted.store(true, std::sync::atomic::Ordering::Relaxed);
-                }
-                if forced {
-                    any_force.store(true, std::sync::atomic::Ordering::Relaxed);
-                }
-                // min and max are exact, so the order the jobs arrive in does not matter.
-                let mut s = swept.lock().unwrap_or_else(|e| e.into_inner());
-                *s = (s.0.min(lo), s.1.max(hi));
-            };
-            let (vel, pos, force) = (&mut parts.vel, &mut parts.pos, &mut parts.force);
-            let aux = (&mut pos[..], &mut force[..], &mut end.order[..]);
-            parity_pass_then(grid, vel, aux, end.cut, run, finish);
-            if any_force.into_inner() {
-                parts.has_force = true;
-            }
-            *end.order_ready = !unsorted.into_inner();
-            let (lo, hi) = swept.into_inner().unwrap_or_else(|e| e.into_inner());
-            return Some(Aabb::new(lo, hi));
-        }
-    }
-    None
 }
 
 /// liquidfun's velocity cap of one particle (`LimitVelocity`).
 #[inline(always)]
-fn limit_one(v: &mut Vec2, cv2: f32) {
+pub(crate) fn limit_one(v: &mut Vec2, cv2: f32) {
     let v2 = v.dot(*v);
     if v2 > cv2 {
         *v *= (cv2 / v2).sqrt();
     }
 }
 
-/// `LimitVelocity`: caps speed at one diameter per sub-step (the parallel mode does it at the
-/// end of [`solve_damping`]).
-pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
-    if mode == SolverMode::Parallel {
-        return;
-    }
+/// `LimitVelocity`: caps speed at one diameter per sub-step.
+pub(crate) fn limit_velocity(parts: &mut Particles, k: &StepConsts) {
     let cv2 = k.critical_velocity_sq;
     parts.vel.iter_mut().for_each(|v| limit_one(v, cv2));
 }
 
 /// Symplectic Euler position update.
-pub(crate) fn integrate(parts: &mut Particles, k: &StepConsts, mode: SolverMode) {
+pub(crate) fn integrate(parts: &mut Particles, k: &StepConsts) {
     let dt = k.dt;
-    each_particle(mode, &mut parts.pos, &parts.vel, |p, &v| *p += dt * v);
+    for (p, &v) in parts.pos.iter_mut().zip(&parts.vel) {
+        *p += dt * v;
+    }
 }

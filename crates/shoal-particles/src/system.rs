@@ -1,15 +1,17 @@
-//! The particle system: storage, neighbour grid and contact lists, and the step that runs the
-//! stages in liquidfun's order.
+//! The particle system: storage, neighbour grid and contact lists, and the step, which runs
+//! one of two pipelines of liquidfun's stages: `reference` (one call per stage, in liquidfun's
+//! order) or `fast` (fused parallel passes; its module doc maps them to the stages).
+
+mod fast;
+mod reference;
 
 use crate::bodies::FluidBodies;
 use crate::config::{ParticleSystemDef, StepConsts};
-use crate::coupling::{
-    collide_deferred, solve_collision, update_body_contacts, BodyContact, NearFixtures,
-};
+use crate::contact::Contact;
+use crate::coupling::{BodyContact, NearFixtures};
 use crate::error::{check_finite_vec, ParticleError};
-use crate::grid::{Contact, Grid};
+use crate::grid::Grid;
 use crate::group::{GroupId, ParticleGroupDef};
-use crate::stages;
 use crate::storage::{ParticleHandle, Particles};
 use crate::{ParticleResult, SolverMode};
 use glam::Vec2;
@@ -53,17 +55,19 @@ pub struct ParticleSystem {
 pub struct StageTimes {
     /// Key computation, sort and renumbering.
     pub sort: f64,
-    /// Particle and particle–body contact searches (they run side by side).
+    /// Particle and particle–body contact searches (side by side in the fast pipeline, with
+    /// its gravity).
     pub contacts: f64,
-    /// Kept for compatibility: the body-contact search is counted in `contacts`.
-    pub body_contacts: f64,
-    /// Weights.
+    /// Weights (in the fast pipeline: the body contacts' share; the particle contacts' is
+    /// summed by the search).
     pub weight: f64,
     /// Pending force, gravity and pressure.
     pub pressure: f64,
-    /// Damping.
+    /// Damping (in the fast pipeline also the velocity limit, collision and integration of all
+    /// particles but a rare few).
     pub damping: f64,
-    /// Velocity limit, anti-tunnelling collision and integration.
+    /// Velocity limit, anti-tunnelling collision and integration (in the fast pipeline: of the
+    /// few particles the damping pass defers).
     pub collision: f64,
 }
 
@@ -181,7 +185,10 @@ impl ParticleSystem {
         }
         // liquidfun re-sorts its proxies when a group is created (`UpdateContacts(true)`); the
         // order of ties carries over into the first step, so do the same.
-        self.sort_particles(1.0 / diameter, None);
+        match self.def.mode {
+            SolverMode::LiquidfunOrder => self.sort_reference(1.0 / diameter),
+            SolverMode::Parallel => self.sort_fast(1.0 / diameter, None),
+        }
         result.map(|_| (GroupId(id), handles))
     }
 
@@ -344,156 +351,45 @@ impl ParticleSystem {
         self.profile
     }
 
-    /// Sorts slots into key order (dropping destroyed particles), as liquidfun's
-    /// `UpdateContacts` sorts its proxies.
-    /// In the parallel mode a step passes `fold_force` (its `velocity_per_force`) to apply the
-    /// pending forces while the velocities are copied (see `Particles::permute`).
-    fn sort_particles(&mut self, inv_diameter: f32, fold_force: Option<f32>) {
-        let mode = self.def.mode;
-        let parallel = mode == SolverMode::Parallel;
-        let ties = mode == SolverMode::LiquidfunOrder;
-        self.grid.sort(
-            &self.parts.pos,
-            &self.parts.zombie,
-            inv_diameter,
-            parallel,
-            ties,
-        );
-        let g = &mut self.grid;
-        let fold = fold_force.filter(|_| parallel);
-        self.parts.permute(&g.order, &mut g.keys, parallel, fold);
-        g.build_strips();
-    }
-
     /// One liquidfun `b2ParticleSystem::Solve` of a world step of `dt` seconds. Body velocities
     /// in `bodies` receive the particles' impulses; write them back to the rigid world after.
+    /// Runs the pipeline of [`ParticleSystemDef::mode`] (`reference` or `fast`).
     pub fn step(&mut self, dt: f32, bodies: &mut FluidBodies) -> ParticleResult<()> {
-        if rayon::current_thread_index().is_none() {
-            // From outside rayon's pool every parallel region of the step would hand its work
-            // to a pool thread and sleep until woken (on one thread, half a small cloud's step
-            // was spent in those context switches); entering the pool once per step runs the
-            // regions on a worker, which joins them without sleeping.
-            return rayon::scope(|_| crate::awake::with_awake_worker(|| self.solve(dt, bodies)));
-        }
-        crate::awake::with_awake_worker(|| self.solve(dt, bodies))
-    }
-
-    fn solve(&mut self, dt: f32, bodies: &mut FluidBodies) -> ParticleResult<()> {
         let k = StepConsts::new(&self.def, dt)?;
         if self.parts.len() == 0 {
             return Ok(());
         }
         bodies.prepare();
-        let mode = self.def.mode;
-        let parallel = mode == SolverMode::Parallel;
-        for iteration in 0..self.def.iterations {
-            let mut clock = Clock::new(self.profile.is_some());
-            // Sorting into key order also drops particles destroyed since the last step.
-            self.sort_particles(k.inv_diameter, Some(k.dt * k.particle_inv_mass));
-            if self.parts.len() == 0 {
-                return Ok(());
+        match self.def.mode {
+            SolverMode::LiquidfunOrder => {
+                for iteration in 0..self.def.iterations {
+                    if !self.reference_substep(&k, bodies, iteration == 0) {
+                        break;
+                    }
+                }
             }
-            let t_sort = clock.lap();
-            let parts = &mut self.parts;
-            let (pos, w, h) = (&parts.pos, &mut parts.weight, &mut parts.pressure);
-            let (inv_d, sq_d) = (k.inv_diameter, k.squared_diameter);
-            let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
-            let hint = self.bounds_hint.take();
-            let mut body_search = |keys: &[u64]| {
-                update_body_contacts(pos, keys, hint, bodies, &k, out, lists, parallel);
-            };
-            if parallel {
-                // Weights (and from them pressures) are summed as each row's contacts are
-                // found, while the body contacts are searched, gravity applied and the
-                // particles near fixtures marked alongside; body weights come after. The
-                // pending forces were applied by the renumbering.
-                debug_assert!(!parts.has_force);
-                let vel = &mut parts.vel;
-                let near = &mut self.near;
-                let side = |keys: &[u64]| {
-                    body_search(keys);
-                    stages::solve_gravity_parallel(vel, &k);
-                    near.mark(keys, bodies, inv_d);
-                };
-                let pressure_of = stages::pressure_fn(&k);
-                let rows_done = |w: &[f32], h: &mut [f32]| {
-                    h.iter_mut().zip(w).for_each(|(h, &w)| *h = pressure_of(w));
-                };
-                self.grid
-                    .find_contacts_weighted(pos, inv_d, sq_d, w, h, rows_done, side);
-            } else {
-                self.grid.find_contacts(pos, inv_d, sq_d, false);
-                body_search(&self.grid.keys);
-            }
-            let t_contacts = clock.lap();
-            let t_body = clock.lap();
-            if parallel {
-                stages::add_body_weights(&mut self.parts, &self.body_contacts, &k);
-            } else {
-                stages::compute_weight(&mut self.parts, &self.grid, &self.body_contacts);
-                stages::solve_force(&mut self.parts, &k, mode);
-                stages::solve_gravity(&mut self.parts, &k, mode);
-            }
-            let t_weight = clock.lap();
-            let (body_list, fixtures) = bodies.parts_mut();
-            stages::solve_pressure(
-                &mut self.parts,
-                &self.grid,
-                &self.body_contacts,
-                body_list,
-                &k,
-                mode,
-            );
-            let t_pressure = clock.lap();
-            let first = iteration == 0;
-            let mut order = std::mem::take(&mut self.grid.order);
-            let mut order_ready = false;
-            let cut = crate::strips::Cut::for_strips(self.grid.strip_count());
-            let end = stages::EndOfStep {
-                near: &self.near,
-                fixtures,
-                first_iteration: first,
-                order: &mut order,
-                order_ready: &mut order_ready,
-                cut,
-            };
-            let swept = stages::solve_damping(
-                &mut self.parts,
-                &self.grid,
-                &self.body_contacts,
-                body_list,
-                &k,
-                mode,
-                end,
-            );
-            self.grid.order = order;
-            self.grid.order_ready = order_ready;
-            self.grid.order_cut = cut;
-            let t_damping = clock.lap();
-            if let Some(query) = swept {
-                self.bounds_hint = Some(query.expanded(k.diameter));
-                // The damping pass moved every particle and ran `SolveCollision` on those
-                // near a fixture, but for a rare few that needed the swept box.
-                let keys = &self.grid.keys;
-                collide_deferred(&mut self.parts, keys, &self.near, bodies, &k, first, &query);
-                self.near.clear();
-            } else {
-                stages::limit_velocity(&mut self.parts, &k, mode);
-                solve_collision(&mut self.parts, &self.grid, bodies, &k, first, None);
-                stages::integrate(&mut self.parts, &k, mode);
-            }
-            let t_collision = clock.lap();
-            if let Some(p) = &mut self.profile {
-                p.sort += t_sort;
-                p.contacts += t_contacts;
-                p.body_contacts += t_body;
-                p.weight += t_weight;
-                p.pressure += t_pressure;
-                p.damping += t_damping;
-                p.collision += t_collision;
+            SolverMode::Parallel => {
+                let awake = self.def.keep_worker_awake;
+                crate::pool::on_worker(|| {
+                    crate::awake::with_awake_worker_if(awake, || {
+                        for iteration in 0..self.def.iterations {
+                            if !self.fast_substep(&k, bodies, iteration == 0) {
+                                break;
+                            }
+                        }
+                    })
+                });
             }
         }
         Ok(())
+    }
+
+    /// Adds the time since the last lap to a stage's total, if profiling.
+    fn lap(&mut self, clock: &mut Clock, stage: fn(&mut StageTimes) -> &mut f64) {
+        let t = clock.lap();
+        if let Some(p) = &mut self.profile {
+            *stage(p) += t;
+        }
     }
 }
 
@@ -560,8 +456,7 @@ mod tests {
         };
         let mut fresh: Vec<_> = s.parts.pos.iter().enumerate().map(key).collect();
         fresh.sort_unstable();
-        s.grid
-            .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
+        s.grid.sort_fast(&s.parts.pos, &s.parts.zombie, inv_d);
         assert_eq!(s.grid.order, fresh);
         // Again after destroying some particles and creating others (one of them destroyed
         // too): the left keys lose the destroyed ones and take the new ones in.
@@ -585,8 +480,7 @@ mod tests {
             .map(key)
             .collect();
         fresh.sort_unstable();
-        s.grid
-            .sort(&s.parts.pos, &s.parts.zombie, inv_d, true, false);
+        s.grid.sort_fast(&s.parts.pos, &s.parts.zombie, inv_d);
         assert_eq!(s.grid.order, fresh);
     }
 

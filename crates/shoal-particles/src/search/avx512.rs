@@ -6,7 +6,7 @@
 //! of the SSE2 path (`tests::matches_the_portable_search`).
 
 use super::{Sorted, WeightSink, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
-use crate::grid::Contact;
+use crate::contact::Contact;
 use glam::Vec2;
 use std::arch::x86_64::*;
 use std::sync::OnceLock;
@@ -438,7 +438,8 @@ unsafe fn store_records(dst: *mut i32, a_lanes: __m512i, packed: &[__m512i; 4], 
 #[cfg(test)]
 mod tests {
     use super::super::{find_range_portable, JobWeights, NoWeights, Sorted};
-    use crate::grid::{key_of_scaled, Contact};
+    use crate::contact::Contact;
+    use crate::grid::key_of_scaled;
     use glam::Vec2;
 
     /// A sorted cloud: `n` particles in a `side` × `side` square (in diameters) at `origin`,
