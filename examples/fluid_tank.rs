@@ -39,6 +39,10 @@ struct Args {
     /// Solver ordering.
     #[arg(long, value_enum, default_value_t = Mode::Fast)]
     mode: Mode,
+    /// Fast mode: keep a second worker spinning through the step's serial gaps
+    /// (`ParticleSystemDef::keep_worker_awake`).
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    keep_worker_awake: bool,
     /// Also print a hash of every particle's position and velocity bits at the end (to check
     /// that a faster build or another thread count gives bit-identical states).
     #[arg(long)]
@@ -65,6 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .num_threads(args.threads)
         .build()?;
     let (mut system, mut bodies) = scenes::tank(args.side, args.groups, mode)?;
+    system.set_keep_worker_awake(args.keep_worker_awake);
     let dt = 0.001;
     let mut times = Vec::with_capacity(args.steps);
     let mut contacts = 0u64;

@@ -47,8 +47,8 @@ pub fn run_recorded(
     observe: impl FnMut(u64, &Simulation) + Send,
 ) -> EnvResult<RunSummary> {
     // The whole run on one of rayon's workers: the fluid's parallel regions then never hand
-    // work across threads just to start (see `ParticleSystem::step`).
-    rayon::scope(|_| run_in_pool(sim, steps, recorder, observe))
+    // work across threads just to start (see `shoal_particles::on_worker`).
+    shoal_particles::on_worker(|| run_in_pool(sim, steps, recorder, observe))
 }
 
 fn run_in_pool(

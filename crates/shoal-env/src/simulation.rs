@@ -137,12 +137,9 @@ impl Simulation {
     /// steps use [`run`](Self::run) or [`run_recorded`](crate::run_recorded), which enter
     /// it once for all of them, or call `step` from inside `pool.install`.
     pub fn step(&mut self) -> EnvResult<()> {
-        if rayon::current_thread_index().is_none() {
-            // One entry into rayon's pool per step instead of one per parallel region of the
-            // fluid (see `ParticleSystem::step`); `run` enters once for all its steps.
-            return rayon::scope(|_| self.step_in_pool());
-        }
-        self.step_in_pool()
+        // One entry into rayon's pool per step instead of one per parallel region of the
+        // fluid; `run` enters once for all its steps.
+        shoal_particles::on_worker(|| self.step_in_pool())
     }
 
     fn step_in_pool(&mut self) -> EnvResult<()> {
@@ -179,7 +176,7 @@ impl Simulation {
 
     /// Runs `steps` steps.
     pub fn run(&mut self, steps: u64) -> EnvResult<()> {
-        rayon::scope(|_| {
+        shoal_particles::on_worker(|| {
             for _ in 0..steps {
                 self.step_in_pool()?;
             }

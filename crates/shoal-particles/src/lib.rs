@@ -8,17 +8,22 @@
 //! writes them back (particles never step bodies). [`rigid_coupling`] does this for a
 //! `shoal_rigid::World`, inside its step where liquidfun runs the particles.
 //!
-//! Two orderings ([`SolverMode`]):
-//! * `LiquidfunOrder` reproduces liquidfun's float operations, contact order and even
-//!   libstdc++'s unstable-sort tie order, so the reference traces (dam break, twins boil,
-//!   box in water) are matched bit for bit;
-//! * `Parallel` (default) solves rows of the neighbour grid in two parity phases on rayon; it
-//!   is bit-identical for any thread count, and differs from liquidfun only in the
-//!   Gauss–Seidel order of damping and in float summation order.
+//! Two pipelines ([`SolverMode`]):
+//! * `LiquidfunOrder`, the reference pipeline (`system/reference.rs`): one call per liquidfun
+//!   stage, reproducing liquidfun's float operations, contact order and even libstdc++'s
+//!   unstable-sort tie order, so the reference traces (dam break, twins boil, box in water)
+//!   are matched bit for bit; single-threaded;
+//! * `Parallel` (default), the fast pipeline (`system/fast.rs`, whose doc maps its fused passes
+//!   to liquidfun's stages): rows of the neighbour grid in two parity phases on rayon,
+//!   bit-identical for any thread count, differing from liquidfun only in the Gauss–Seidel
+//!   order of damping and in float summation order.
 //!
-//! Layout: [`storage`] (structure-of-arrays particles, stable handles), [`grid`] (64-bit sorted
-//! cell keys; the contact search is in `search`), [`coupling`] (particle–body contacts and ray-cast clamping),
-//! `stages` (weights, pressure, damping, ...), `strips` (the parity-phase parallelism),
+//! Layout: [`storage`] (structure-of-arrays particles, stable handles), `grid` (64-bit sorted
+//! cell keys; the contact search over them is in `search`), `contact` (the contact record),
+//! [`coupling`] (particle–body contacts and ray-cast clamping), `stages` (liquidfun's stages,
+//! one function each), `fused` (the fast pipeline's passes), `strips` and `lanes` (the
+//! parity-phase parallelism and its SIMD damping), `pool` and `awake` (rayon's pool: entered
+//! once, [`on_worker`]; the optional awake worker, [`ParticleSystemDef::keep_worker_awake`]),
 //! [`group`] (lattice fill), [`scenes`] (the reference scenes), [`system`] (the step).
 //!
 //! Units are SI: metres, kilograms (densities per m², this is 2D), seconds.

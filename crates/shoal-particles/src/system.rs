@@ -98,6 +98,11 @@ impl ParticleSystem {
         self.def.mode = mode;
     }
 
+    /// Turns [`ParticleSystemDef::keep_worker_awake`] on or off.
+    pub fn set_keep_worker_awake(&mut self, on: bool) {
+        self.def.keep_worker_awake = on;
+    }
+
     /// Number of particles, including ones destroyed since the last step.
     pub fn len(&self) -> usize {
         self.parts.len()

@@ -12,6 +12,9 @@ pub mod distance;
 pub mod dynamic_tree;
 mod ep_collider;
 pub mod manifold;
+// A broad-phase alternative kept for its benchmark and its test against the tree (cargo
+// feature `bench-internals`; not a stable API).
+#[cfg(any(test, feature = "bench-internals"))]
 pub mod sweep_and_prune;
 pub mod toi;
 
@@ -25,6 +28,7 @@ pub use ep_collider::collide_edge_and_polygon;
 pub use manifold::{
     ContactFeature, FeatureType, Manifold, ManifoldPoint, ManifoldType, WorldManifold,
 };
+#[cfg(any(test, feature = "bench-internals"))]
 pub use sweep_and_prune::SweepAndPrune;
 pub use toi::{time_of_impact, Sweep, ToiInput, ToiOutput, ToiState};
 
