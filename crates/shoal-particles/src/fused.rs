@@ -235,7 +235,7 @@ pub(crate) fn damping_pass(
     Aabb::new(lo, hi)
 }
 
-/// The parallel mode's contact pass: `run(lists, first_slot, slots)` runs the contact lists
+/// The fast pipeline's contact pass: `run(lists, first_slot, slots)` runs the contact lists
 /// of one parity job's strips (over disjoint particles; `slots` holds them all) in strip
 /// parity phases cut by `cut`, then `finish(first_slot, data, aux)` runs on every particle
 /// once no contact touches it any more, while its rows are still in cache (`aux` holds more
