@@ -41,7 +41,7 @@ struct Args {
     mode: Mode,
     /// Fast mode: keep a second worker spinning through the step's serial gaps
     /// (`ParticleSystemDef::keep_worker_awake`).
-    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    #[arg(long, default_value_t = false, action = clap::ArgAction::Set)]
     keep_worker_awake: bool,
     /// Also print a hash of every particle's position and velocity bits at the end (to check
     /// that a faster build or another thread count gives bit-identical states).

@@ -51,10 +51,12 @@ pub struct ParticleSystemDef {
     /// Contact-stage ordering.
     pub mode: SolverMode,
     /// Fast mode only: keep a second rayon worker spinning through the step's serial gaps, so
-    /// that it takes the next parallel region at once instead of being woken (default true).
+    /// that it takes the next parallel region at once instead of being woken (default false).
     /// It takes effect only while one step runs in the process on a pool of two or more
-    /// threads; it changes who runs the work, never a result. Costs a core spinning for the
-    /// whole step: turn it off when other work shares the machine's cores.
+    /// threads, and changes who runs the work, never a result. It holds a core spinning for
+    /// the whole step, which slows the step down when the cores are shared with other work:
+    /// turn it on only with the cores to yourself, and measure (`fluid_tank
+    /// --keep-worker-awake true` against `false`, paired with `tools/side-by-side.sh`).
     pub keep_worker_awake: bool,
     /// How pressure, damping and the velocity limit depend on the step: liquidfun's per-step
     /// rules (default), or the fluid of a reference step at any finer step (see
@@ -73,7 +75,7 @@ impl Default for ParticleSystemDef {
             max_count: 0,
             iterations: 1,
             mode: SolverMode::default(),
-            keep_worker_awake: true,
+            keep_worker_awake: false,
             time_scaling: TimeScaling::PerStep,
         }
     }

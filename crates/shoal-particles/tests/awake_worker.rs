@@ -59,11 +59,11 @@ fn an_awake_worker_leaves_every_result_bit_identical() {
     let inside = state_after(500, true, Some(&two));
     if let (Some((steps1, handed1)), Some((steps2, handed2))) = (c2, counters()) {
         // Inside a two-thread pool every step is alone in the process, so each takes the
-        // path, and the second thread takes work through the hand-off slot (a 5 m tank has
-        // 20 rows, so each step forks a dozen times; every fork may be taken back, but not
-        // all of them over 500 steps with the other thread waiting for work).
+        // path, and the second thread takes some work through the hand-off slot (how much
+        // depends on the machine's load: every fork may be taken back, but not all of them
+        // over 500 steps with the other thread waiting for work).
         assert_eq!(steps2, steps1 + 500);
-        assert!(handed2 > handed1 + 500, "{} hand-offs", handed2 - handed1);
+        assert!(handed2 > handed1, "no hand-off taken");
     }
     // Called from outside any pool, the step enters the global pool (its size is the
     // machine's; with one core there is nothing to keep awake, which is also correct).
