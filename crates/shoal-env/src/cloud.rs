@@ -5,6 +5,7 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::guard::{WaterHeld, MIN_HELD_CLOUD};
 use crate::swimmer::Swimmer;
 use crate::tank::{clear_swimmer_volume, paper_water};
 use glam::Vec2;
@@ -84,7 +85,8 @@ pub struct ParticleCloudDef {
     pub band_colors: [u32; 2],
     /// Seed of the exchange RNG (which particle, which edge, where on it).
     pub seed: u64,
-    /// The water.
+    /// The water; fields left out take the paper's water ([`paper_water`](crate::tank::paper_water)).
+    #[serde(deserialize_with = "crate::water::deserialize")]
     pub water: ParticleSystemDef,
 }
 
@@ -485,5 +487,13 @@ impl Environment for ParticleCloud {
 
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
         Some(&mut self.fluid)
+    }
+
+    fn water_held(&self) -> Option<WaterHeld> {
+        Some(WaterHeld {
+            held: self.fluid.live_count(),
+            expected: self.target_count,
+            min_fraction: MIN_HELD_CLOUD,
+        })
     }
 }

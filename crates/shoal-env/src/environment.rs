@@ -2,6 +2,7 @@
 //! cloud and mobile tank, which move their water with the swimmer).
 
 use crate::error::EnvResult;
+use crate::guard::WaterHeld;
 use crate::swimmer::Swimmer;
 use shoal_particles::ParticleSystem;
 use shoal_rigid::World;
@@ -32,4 +33,10 @@ pub trait Environment: Send {
 
     /// The particle fluid, mutable.
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem>;
+
+    /// How much water the environment holds against how much it should, for the runaway
+    /// guard (see [`crate::guard`]); `None` when it has nothing to hold.
+    fn water_held(&self) -> Option<WaterHeld> {
+        None
+    }
 }

@@ -24,6 +24,7 @@
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::guard::{WaterHeld, MIN_HELD_CLOSED};
 use crate::swimmer::Swimmer;
 use crate::tank::{build_walls, clear_swimmer_volume, paper_water};
 use glam::Vec2;
@@ -59,7 +60,8 @@ pub struct MobileTankDef {
     /// Particles farther than this outside the interior, m (that is, deep in or beyond a
     /// wall), are deleted as strays.
     pub stray_margin: f32,
-    /// The water.
+    /// The water; fields left out take the paper's water ([`paper_water`](crate::tank::paper_water)).
+    #[serde(deserialize_with = "crate::water::deserialize")]
     pub water: ParticleSystemDef,
 }
 
@@ -134,6 +136,7 @@ pub struct MobileTank {
     center: Vec2,
     recycled: u64,
     strays_deleted: u64,
+    particles_at_setup: usize,
 }
 
 impl MobileTank {
@@ -149,6 +152,7 @@ impl MobileTank {
             center: Vec2::ZERO,
             recycled: 0,
             strays_deleted: 0,
+            particles_at_setup: 0,
         })
     }
 
@@ -244,6 +248,7 @@ impl Environment for MobileTank {
                 .create_group(&ParticleGroupDef::new(shape, self.center))?;
         }
         clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        self.particles_at_setup = self.fluid.live_count();
         Ok(())
     }
 
@@ -267,5 +272,14 @@ impl Environment for MobileTank {
 
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
         Some(&mut self.fluid)
+    }
+
+    fn water_held(&self) -> Option<WaterHeld> {
+        // Recycling moves particles across the tank; only strays are lost.
+        Some(WaterHeld {
+            held: self.fluid.live_count(),
+            expected: self.particles_at_setup,
+            min_fraction: MIN_HELD_CLOSED,
+        })
     }
 }

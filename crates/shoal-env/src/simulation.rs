@@ -2,6 +2,7 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvError, EnvResult};
+use crate::guard::Guard;
 use crate::record::Sample;
 use crate::swimmer::{Pose, Swimmer, SwimmerSpec};
 use glam::Vec2;
@@ -70,6 +71,7 @@ pub struct Simulation {
     coupling: RigidCoupling,
     /// The swimmer's bodies, listed once (they never change), for the per-step check.
     swimmer_bodies: Vec<shoal_rigid::BodyHandle>,
+    guard: Guard,
 }
 
 impl Simulation {
@@ -105,7 +107,10 @@ impl Simulation {
             ));
         }
         let swimmer_bodies = swimmer.bodies();
+        let length = crate::cloud::swimmer_length(&world, &swimmer);
+        let guard = Guard::new(&world, &swimmer, environment.as_ref(), settings.dt, length);
         Ok(Simulation {
+            guard,
             world,
             swimmer,
             swimmer_bodies,
@@ -174,7 +179,9 @@ impl Simulation {
             self.world.finish_step(&step);
         }
         self.steps += 1;
-        self.check_stable()
+        self.check_stable()?;
+        self.guard
+            .check(self.time(), &self.world, self.environment.as_ref())
     }
 
     /// Runs `steps` steps.
@@ -201,6 +208,11 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// The runaway guard (its bounds and the largest fraction of each reached so far).
+    pub fn guard(&self) -> &Guard {
+        &self.guard
     }
 
     /// The swimmer's pose now.

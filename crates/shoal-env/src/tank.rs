@@ -3,6 +3,7 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::guard::{WaterHeld, MIN_HELD_CLOSED};
 use crate::swimmer::Swimmer;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
@@ -32,7 +33,8 @@ pub struct TankDef {
     /// Number of identical overlapping water groups filling the interior (2 in the paper, to
     /// raise pressure).
     pub groups: u32,
-    /// The water.
+    /// The water; fields left out take the paper's water ([`paper_water`](crate::tank::paper_water)).
+    #[serde(deserialize_with = "crate::water::deserialize")]
     pub water: ParticleSystemDef,
 }
 
@@ -119,6 +121,7 @@ pub struct Tank {
     pub def: TankDef,
     fluid: ParticleSystem,
     walls: Option<BodyHandle>,
+    particles_at_setup: usize,
 }
 
 impl Tank {
@@ -130,6 +133,7 @@ impl Tank {
             def,
             fluid,
             walls: None,
+            particles_at_setup: 0,
         })
     }
 
@@ -153,6 +157,7 @@ impl Environment for Tank {
                 .create_group(&ParticleGroupDef::new(shape, d.center))?;
         }
         clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        self.particles_at_setup = self.fluid.live_count();
         Ok(())
     }
 
@@ -166,5 +171,21 @@ impl Environment for Tank {
 
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
         Some(&mut self.fluid)
+    }
+
+    fn water_held(&self) -> Option<WaterHeld> {
+        // Inside the walls' outer faces: a particle pressed into a wall is not lost yet.
+        let reach = 0.5 * self.def.side + self.def.wall_thickness;
+        let held = self
+            .fluid
+            .positions()
+            .iter()
+            .filter(|p| (**p - self.def.center).abs().max_element() <= reach)
+            .count();
+        Some(WaterHeld {
+            held,
+            expected: self.particles_at_setup,
+            min_fraction: MIN_HELD_CLOSED,
+        })
     }
 }

@@ -110,6 +110,22 @@ impl JetSwimmerDef {
                 "must be < 2 * long_side",
             ));
         }
+        if self.vertex_diameter >= self.base_width {
+            return Err(invalid(
+                "JetSwimmerDef.vertex_diameter",
+                self.vertex_diameter,
+                "must be below base_width: the base corners' circles would overlap",
+            ));
+        }
+        // The three triangles and the two chambers between them must fit in a half-turn:
+        // wider, the outer triangles reach round behind the middle one.
+        if 3.0 * self.apex_angle() + 2.0 * self.rest_spacing >= std::f32::consts::PI {
+            return Err(invalid(
+                "JetSwimmerDef.rest_spacing",
+                self.rest_spacing,
+                "with the three apex angles must be below pi (the triangles would overlap)",
+            ));
+        }
         if self.collision_group >= 0 {
             return Err(invalid(
                 "JetSwimmerDef.collision_group",

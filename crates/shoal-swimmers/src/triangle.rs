@@ -2,7 +2,7 @@
 //! and right sides are actuated springs and whose back side is passive.
 
 use crate::chemotaxis::SensorReading;
-use crate::error::SwimmerResult;
+use crate::error::{invalid, SwimmerResult};
 use crate::soft_body::{EdgeDef, EdgeSpring, ScaleDef, SoftBody, SoftBodyDef};
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
@@ -106,6 +106,78 @@ impl TriangleSwimmerDef {
         }
     }
 
+    /// Checks the geometry: a triangle of positive side whose nodes do not overlap and whose
+    /// scales fit on its sides (the soft body then checks springs, masses and the collision
+    /// group). A degenerate swimmer would otherwise build and run, meaninglessly.
+    pub fn validate(&self) -> SwimmerResult<()> {
+        let positive = |field: &'static str, v: f32| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(field, v, "must be finite and > 0"))
+            }
+        };
+        positive("TriangleSwimmerDef.side", self.side)?;
+        positive("TriangleSwimmerDef.node_radius", self.node_radius)?;
+        positive("TriangleSwimmerDef.node_mass", self.node_mass)?;
+        positive("TriangleSwimmerDef.scale.length", self.scale.length)?;
+        positive("TriangleSwimmerDef.scale.thickness", self.scale.thickness)?;
+        positive("TriangleSwimmerDef.scale.mass", self.scale.mass)?;
+        if 2.0 * self.node_radius >= self.side {
+            return Err(invalid(
+                "TriangleSwimmerDef.node_radius",
+                self.node_radius,
+                "must be below half the side: the nodes would overlap",
+            ));
+        }
+        if !(self.scale.overhang >= 0.0 && self.scale.overhang < self.scale.length) {
+            return Err(invalid(
+                "TriangleSwimmerDef.scale.overhang",
+                self.scale.overhang,
+                "must be in [0, scale.length)",
+            ));
+        }
+        if self.scale.length - self.scale.overhang >= self.side {
+            return Err(invalid(
+                "TriangleSwimmerDef.scale.length",
+                self.scale.length,
+                "minus the overhang must be shorter than the side: the scale would reach past \
+                 the far node",
+            ));
+        }
+        if self.scale.thickness >= self.side {
+            return Err(invalid(
+                "TriangleSwimmerDef.scale.thickness",
+                self.scale.thickness,
+                "must be below the side",
+            ));
+        }
+        for (field, spring) in [
+            ("TriangleSwimmerDef.actuated_spring", self.actuated_spring),
+            ("TriangleSwimmerDef.passive_spring", self.passive_spring),
+        ] {
+            if !(spring.frequency_hz.is_finite()
+                && spring.frequency_hz >= 0.0
+                && spring.damping_ratio.is_finite()
+                && spring.damping_ratio >= 0.0)
+            {
+                return Err(invalid(
+                    field,
+                    (spring.frequency_hz, spring.damping_ratio),
+                    "frequency_hz and damping_ratio must be finite and >= 0",
+                ));
+            }
+        }
+        if self.collision_group >= 0 {
+            return Err(invalid(
+                "TriangleSwimmerDef.collision_group",
+                self.collision_group,
+                "must be negative so the swimmer's parts never collide",
+            ));
+        }
+        Ok(())
+    }
+
     /// Builds the swimmer in `world`.
     pub fn build(
         &self,
@@ -113,6 +185,7 @@ impl TriangleSwimmerDef {
         center: Vec2,
         heading: f32,
     ) -> SwimmerResult<TriangleSwimmer> {
+        self.validate()?;
         let def = self.soft_body_def(center, heading);
         let body = def.build(world)?;
         Ok(TriangleSwimmer { def, body })

@@ -16,6 +16,7 @@ use crate::cloud::{ParticleCloud, ParticleCloudDef};
 use crate::drag::{DragDef, DragEnvironment};
 use crate::environment::Environment;
 use crate::error::EnvError;
+use crate::limits::{self, Limits};
 use crate::mobile_tank::{MobileTank, MobileTankDef};
 use crate::no_fluid::NoFluid;
 use crate::simulation::{Simulation, StepSettings};
@@ -101,6 +102,9 @@ pub struct Scenario {
     /// Seed of the random starts.
     #[serde(default)]
     pub seed: u64,
+    /// Resource limits (particles, steps per run); see [`Limits`].
+    #[serde(default, skip_serializing_if = "Limits::is_default")]
+    pub limits: Limits,
 }
 
 fn ron_options() -> ron::Options {
@@ -186,6 +190,7 @@ impl Scenario {
         self.step
             .validate()
             .map_err(|e| relocate(e, "StepSettings", "step"))?;
+        self.validate_counts()?;
         if self.steps() == 0 {
             return Err(invalid(
                 "duration",
@@ -215,12 +220,175 @@ impl Scenario {
         self.validate_starts()
     }
 
+    /// Every count a run loops over, against its bound in [`limits`]: a count beyond it would
+    /// not finish (or not fit in memory) and is refused before anything is built.
+    fn validate_counts(&self) -> ScenarioResult<()> {
+        let max_iter = limits::MAX_SOLVER_ITERATIONS;
+        for (field, n) in [
+            ("step.velocity_iterations", self.step.velocity_iterations),
+            ("step.position_iterations", self.step.position_iterations),
+        ] {
+            if n > max_iter {
+                return Err(invalid_owned(
+                    field,
+                    n,
+                    format!("is above the limit of {max_iter} iterations per step"),
+                ));
+            }
+        }
+        // In f64 before any conversion: a duration of 1e30 s must not saturate to u64::MAX.
+        let steps = (self.duration / self.step.dt as f64).round();
+        if !(steps <= self.limits.max_steps as f64) {
+            return Err(invalid_owned(
+                "duration",
+                self.duration,
+                format!(
+                    "s at a {} s step is {steps:.3e} steps, above the limit of {} steps per run                      (limits.max_steps)",
+                    self.step.dt, self.limits.max_steps
+                ),
+            ));
+        }
+        let runs = self.starts.count();
+        if runs > limits::MAX_RUNS {
+            let field = match self.starts {
+                Starts::Random { .. } => "starts.count",
+                Starts::List(_) => "starts",
+            };
+            return Err(invalid_owned(
+                field,
+                runs,
+                format!("runs are above the limit of {}", limits::MAX_RUNS),
+            ));
+        }
+        let groups = match &self.environment {
+            EnvironmentDef::Tank(d) => Some(d.groups),
+            EnvironmentDef::Cloud(d) => {
+                for (field, n) in [
+                    ("environment.exchanges_per_step", d.exchanges_per_step),
+                    ("environment.max_refill_per_step", d.max_refill_per_step),
+                ] {
+                    if n > limits::MAX_EXCHANGES_PER_STEP {
+                        return Err(invalid_owned(
+                            field,
+                            n,
+                            format!(
+                                "is above the limit of {} particles per step",
+                                limits::MAX_EXCHANGES_PER_STEP
+                            ),
+                        ));
+                    }
+                }
+                Some(d.groups)
+            }
+            EnvironmentDef::MobileTank(d) => Some(d.groups),
+            EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => None,
+        };
+        if let Some(g) = groups {
+            if g > limits::MAX_GROUPS {
+                return Err(invalid_owned(
+                    "environment.groups",
+                    g,
+                    format!("is above the limit of {} groups", limits::MAX_GROUPS),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The water against the swimmer (length `length`, m): small enough particles to resolve
+    /// it, and few enough of them to fit the particle limit. Estimated from the definition,
+    /// before any particle is created.
+    fn validate_water(&self, length: f32) -> ScenarioResult<()> {
+        let (water, groups, width, width_field) = match &self.environment {
+            EnvironmentDef::Tank(d) => (&d.water, d.groups, d.side, "environment.side"),
+            EnvironmentDef::Cloud(d) => {
+                let side = d
+                    .side
+                    .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
+                let created = side * d.creation_area_ratio.sqrt();
+                let field = if d.side.is_some() {
+                    "environment.side"
+                } else {
+                    "environment.reach_body_lengths"
+                };
+                (&d.water, d.groups, created, field)
+            }
+            EnvironmentDef::MobileTank(d) => {
+                let side = d
+                    .side
+                    .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
+                let field = if d.side.is_some() {
+                    "environment.side"
+                } else {
+                    "environment.reach_body_lengths"
+                };
+                (&d.water, d.groups, side, field)
+            }
+            EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => return Ok(()),
+        };
+        let diameter = water.diameter();
+        if !(length >= limits::MIN_SWIMMER_DIAMETERS * diameter) {
+            return Err(invalid_owned(
+                "environment.water.radius",
+                water.radius,
+                format!(
+                    "m particles are too large for the {length:.3} m swimmer: the fluid model                      needs the swimmer to span at least {} particle diameters (radius at most                      {:.4} m)",
+                    limits::MIN_SWIMMER_DIAMETERS,
+                    length / (2.0 * limits::MIN_SWIMMER_DIAMETERS)
+                ),
+            ));
+        }
+        let estimate = groups as f64 * limits::lattice_count(width, water.radius);
+        let max = self.limits.max_particles;
+        if !(estimate <= max as f64) {
+            // Blame the particle size when it is below the paper's, else the size of the water.
+            let field = if water.radius < crate::tank::paper_water().radius {
+                "environment.water.radius"
+            } else {
+                width_field
+            };
+            let value = if field == "environment.water.radius" {
+                format!("{:?}", water.radius)
+            } else {
+                format!("{width:?} m")
+            };
+            return Err(ScenarioError::Invalid {
+                field: field.to_string(),
+                value,
+                reason: format!(
+                    "gives about {estimate:.3e} particles ({groups} group(s) over a {width} m                      square of {} m particles, about {:.1} GB), above the limit of {max}                      (limits.max_particles)",
+                    water.radius,
+                    estimate * limits::BYTES_PER_PARTICLE as f64 / 1e9
+                ),
+            });
+        }
+        Ok(())
+    }
+
     fn validate_controller(&self) -> ScenarioResult<()> {
         let (shape, prefix) = match &self.swimmer {
             SwimmerSpec::Triangle {
-                pacemaker, control, ..
+                body,
+                pacemaker,
+                control,
             } => {
                 validate_pacemaker(pacemaker)?;
+                // The actuated sides must reach across the back side at their shortest, or the
+                // triangle folds flat and inverts.
+                let amplitude = match control {
+                    TriangleControl::OpenLoop(d) => {
+                        d.amplitude_left.abs().max(d.amplitude_right.abs())
+                    }
+                    TriangleControl::Chemotaxis(_) => shoal_swimmers::chemotaxis::BASE_AMPLITUDE,
+                };
+                if 2.0 * (pacemaker.base_length - amplitude) <= body.side {
+                    return Err(invalid(
+                        "swimmer.pacemaker.base_length",
+                        pacemaker.base_length,
+                        "less the stroke amplitude must exceed half the body's side: shorter, \
+                         the triangle folds flat",
+                    ));
+                }
                 if let TriangleControl::OpenLoop(d) = control {
                     let v = [
                         d.amplitude_left,
@@ -247,6 +415,13 @@ impl Scenario {
                     "swimmer.controller.amplitude_fraction",
                     c.amplitude_fraction as f64,
                 )?;
+                if c.amplitude_fraction >= 1.0 {
+                    return Err(invalid(
+                        "swimmer.controller.amplitude_fraction",
+                        c.amplitude_fraction,
+                        "must be below 1: at 1 a closing chamber's walls meet",
+                    ));
+                }
                 finite_non_negative(
                     "swimmer.controller.angular_frequency",
                     c.angular_frequency as f64,
@@ -314,6 +489,7 @@ impl Scenario {
             let e = relocate_invalid(e, "SoftBodyDef", "swimmer.body");
             relocate_invalid(e, "JetSwimmerDef", "swimmer.body")
         })?;
+        self.validate_water(crate::cloud::swimmer_length(&world, &swimmer))?;
         if let EnvironmentDef::Tank(tank) = &self.environment {
             let reach = swimmer_reach(&world, &swimmer);
             let half = 0.5 * tank.side;
@@ -431,6 +607,14 @@ fn invalid(field: &str, value: impl std::fmt::Debug, reason: &str) -> ScenarioEr
         field: field.to_string(),
         value: format!("{value:?}"),
         reason: reason.to_string(),
+    }
+}
+
+fn invalid_owned(field: &str, value: impl std::fmt::Debug, reason: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_string(),
+        value: format!("{value:?}"),
+        reason,
     }
 }
 
