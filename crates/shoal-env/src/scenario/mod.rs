@@ -243,7 +243,7 @@ impl Scenario {
                 "duration",
                 self.duration,
                 format!(
-                    "s at a {} s step is {steps:.3e} steps, above the limit of {} steps per run                      (limits.max_steps)",
+                    "s at a {} s step is {steps:.3e} steps, above the limit of {} steps per run (limits.max_steps)",
                     self.step.dt, self.limits.max_steps
                 ),
             ));
@@ -332,7 +332,7 @@ impl Scenario {
                 "environment.water.radius",
                 water.radius,
                 format!(
-                    "m particles are too large for the {length:.3} m swimmer: the fluid model                      needs the swimmer to span at least {} particle diameters (radius at most                      {:.4} m)",
+                    "m particles are too large for the {length:.3} m swimmer: the fluid model needs the swimmer to span at least {} particle diameters (radius at most {:.4} m)",
                     limits::MIN_SWIMMER_DIAMETERS,
                     length / (2.0 * limits::MIN_SWIMMER_DIAMETERS)
                 ),
@@ -356,7 +356,7 @@ impl Scenario {
                 field: field.to_string(),
                 value,
                 reason: format!(
-                    "gives about {estimate:.3e} particles ({groups} group(s) over a {width} m                      square of {} m particles, about {:.1} GB), above the limit of {max}                      (limits.max_particles)",
+                    "gives about {estimate:.3e} particles ({groups} group(s) over a {width} m square of {} m particles, about {:.1} GB), above the limit of {max} (limits.max_particles)",
                     water.radius,
                     estimate * limits::BYTES_PER_PARTICLE as f64 / 1e9
                 ),
