@@ -8,8 +8,8 @@
 use serde::{Deserialize, Serialize};
 
 /// Default largest number of particles an environment may create: 5 million, about
-/// 0.9 GB of particle state at the 180 bytes per particle measured (see
-/// [`BYTES_PER_PARTICLE`]), 200 times the paper's 20 m tank.
+/// 1.75 GB at the 350 bytes per particle measured (see [`BYTES_PER_PARTICLE`]), 200 times
+/// the paper's 20 m tank.
 pub const DEFAULT_MAX_PARTICLES: u64 = 5_000_000;
 
 /// Default largest number of steps per run: 10⁹ (11.6 simulated days at the paper's 1 ms
@@ -17,10 +17,12 @@ pub const DEFAULT_MAX_PARTICLES: u64 = 5_000_000;
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000_000;
 
 /// Peak memory per particle of a running fluid, bytes: particle state, contacts, the
-/// neighbour grid and the body coupling buffers, from the peak resident size of the 20 m tank
-/// (22,898 particles) less that of the same run without water, rounded up. Used only to state
-/// the memory an estimate stands for.
-pub const BYTES_PER_PARTICLE: u64 = 180;
+/// neighbour grid and the body coupling buffers. Measured as the peak resident size of
+/// `shoal run` over 50 steps of `tank_swimmer_a.ron` with a 40 m tank (90,726 particles,
+/// 35.9 MB) less that with the shipped 20 m tank (22,886 particles, 12.7 MB), by
+/// `/usr/bin/time -v`: 342 bytes, rounded up. Used only to state the memory an estimate
+/// stands for.
+pub const BYTES_PER_PARTICLE: u64 = 350;
 
 /// Largest rigid velocity or position iteration count (Box2D uses 8 and 3; the paper 1 and 1).
 pub const MAX_SOLVER_ITERATIONS: u32 = 1_000;
