@@ -11,8 +11,8 @@ use glam::Vec2;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use shoal::env::{
-    DragDef, EnvError, EnvironmentDef, MobileTankDef, ParticleCloudDef, Scenario,
-    ScenarioError, Start, Starts, StepSettings, SwimmerSpec, TankDef, TriangleControl,
+    DragDef, EnvError, EnvironmentDef, MobileTankDef, ParticleCloudDef, Scenario, ScenarioError,
+    Start, Starts, StepSettings, SwimmerSpec, TankDef, TriangleControl,
 };
 use shoal_particles::SolverMode;
 use shoal_swimmers::jet::{JetController, JetSwimmerDef};
@@ -251,7 +251,11 @@ fn check(s: &Scenario) -> Result<(), TestCaseError> {
     }
     let mut sim = match s.simulation(0) {
         Ok(sim) => sim,
-        Err(e) => return Err(TestCaseError::fail(format!("valid, but does not build: {e}"))),
+        Err(e) => {
+            return Err(TestCaseError::fail(format!(
+                "valid, but does not build: {e}"
+            )))
+        }
     };
     match sim.run(s.steps().min(200)) {
         Ok(()) => {
@@ -263,7 +267,9 @@ fn check(s: &Scenario) -> Result<(), TestCaseError> {
             Ok(())
         }
         Err(EnvError::Unstable { .. }) => Ok(()),
-        Err(e) => Err(TestCaseError::fail(format!("valid, but the run failed: {e}"))),
+        Err(e) => Err(TestCaseError::fail(format!(
+            "valid, but the run failed: {e}"
+        ))),
     }
 }
 
@@ -275,7 +281,8 @@ fn scenarios_are_refused_naming_a_field_or_run() {
         ..Config::default()
     };
     let seed = *b"shoal: scenario fuzzing, seed 1.";
-    let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed));
+    let mut runner =
+        TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed));
     let result = runner.run(&knobs(), |k| check(&scenario(&k)));
     if let Err(e) = result {
         panic!("{e}");

@@ -25,7 +25,10 @@ fn no_invariant_trips_on_the_shipped_scenarios() {
         }
     };
     let duration: f64 = std::env::var("SHOAL_GUARD_DURATION")
-        .map(|d| d.parse().expect("SHOAL_GUARD_DURATION is a number of seconds"))
+        .map(|d| {
+            d.parse()
+                .expect("SHOAL_GUARD_DURATION is a number of seconds")
+        })
         .unwrap_or(90.0);
     let mut tripped = Vec::new();
     for file in files {

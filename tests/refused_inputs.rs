@@ -42,7 +42,13 @@ const CASES: &[(&str, &str, &str, &str, usize)] = &[
         13,
     ),
     // 1e33 steps, which an unchecked conversion saturates to u64::MAX.
-    ("tank_swimmer_a", "duration: 90.0,", "duration: 1e30,", "duration", 18),
+    (
+        "tank_swimmer_a",
+        "duration: 90.0,",
+        "duration: 1e30,",
+        "duration",
+        18,
+    ),
     (
         "tank_swimmer_a",
         "swimmer: Triangle(control",
@@ -99,7 +105,10 @@ fn shoal(args: &[&str]) -> (Option<i32>, String) {
         .args(args)
         .output()
         .expect("the shoal binary runs");
-    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -107,7 +116,10 @@ fn validate_and_run_refuse_each_case_naming_the_field() {
     let dir = scratch();
     for (k, &(base, find, replace, field, line)) in CASES.iter().enumerate() {
         let text = shipped(base);
-        assert!(text.contains(find), "{base}.ron no longer contains {find:?}");
+        assert!(
+            text.contains(find),
+            "{base}.ron no longer contains {find:?}"
+        );
         let file = dir.join(format!("case_{k}.ron"));
         std::fs::write(&file, text.replacen(find, replace, 1)).unwrap();
         let f = file.to_str().unwrap();
@@ -138,10 +150,18 @@ fn the_particle_and_step_limits_are_settable() {
         "        groups: 1,\n        water: (radius: 0.03),",
         1,
     );
-    let low = text.replacen("    seed: 1,\n)", "    seed: 1,\n    limits: (max_particles: 300000),\n)", 1);
+    let low = text.replacen(
+        "    seed: 1,\n)",
+        "    seed: 1,\n    limits: (max_particles: 300000),\n)",
+        1,
+    );
     let e = Scenario::parse(&low, "low.ron").unwrap_err().to_string();
     assert!(e.contains("above the limit of 300000"), "{e}");
-    let high = text.replacen("    seed: 1,\n)", "    seed: 1,\n    limits: (max_particles: 500000),\n)", 1);
+    let high = text.replacen(
+        "    seed: 1,\n)",
+        "    seed: 1,\n    limits: (max_particles: 500000),\n)",
+        1,
+    );
     Scenario::parse(&high, "high.ron").unwrap();
     let long = shipped("drag_swimmer_a").replacen(
         "    seed: 1,\n)",
@@ -149,7 +169,10 @@ fn the_particle_and_step_limits_are_settable() {
         1,
     );
     let e = Scenario::parse(&long, "long.ron").unwrap_err().to_string();
-    assert!(e.contains("field `duration`") && e.contains("limit of 1000 steps"), "{e}");
+    assert!(
+        e.contains("field `duration`") && e.contains("limit of 1000 steps"),
+        "{e}"
+    );
 }
 
 fn water_of(s: &Scenario) -> &ParticleSystemDef {
