@@ -46,6 +46,10 @@ pub const MAX_RUNS: usize = 100_000;
 /// 1,700 m/s in 0.3 s).
 pub const MIN_SWIMMER_DIAMETERS: f32 = 4.0;
 
+/// Largest distance from the origin of any position a scenario gives (source, starts, tank
+/// centre), m: f32 positions resolve 8 mm at 10⁵ m, and further out the geometry overflows.
+pub const MAX_COORDINATE: f32 = 1e5;
+
 /// The settable resource limits of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -327,6 +327,13 @@ impl Scenario {
             EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => return Ok(()),
         };
         let diameter = water.diameter();
+        if !(width >= 2.0 * diameter) {
+            return Err(invalid_owned(
+                width_field,
+                width,
+                format!("m of water must be at least two particle diameters ({diameter} m) across"),
+            ));
+        }
         if !(length >= limits::MIN_SWIMMER_DIAMETERS * diameter) {
             return Err(invalid_owned(
                 "environment.water.radius",
@@ -481,6 +488,44 @@ impl Scenario {
                 }
             }
         }
+        if let Starts::Random { side, .. } = &self.starts {
+            // Half the side must be positive in f32 to draw from (1e-45 halves to zero).
+            if !(0.5 * *side > 0.0) {
+                return Err(invalid(
+                    "starts.side",
+                    side,
+                    "is too small to draw starts from",
+                ));
+            }
+        }
+        let (lo, hi) = self.start_bounds();
+        let far = |p: Vec2| !(p.abs().max_element() <= limits::MAX_COORDINATE);
+        if far(self.source) {
+            return Err(invalid_owned(
+                "source",
+                self.source,
+                format!("is beyond {} m of the origin", limits::MAX_COORDINATE),
+            ));
+        }
+        if far(lo) || far(hi) {
+            return Err(invalid_owned(
+                "starts",
+                (lo, hi),
+                format!(
+                    "put the swimmer beyond {} m of the origin (corners of the start region, m)",
+                    limits::MAX_COORDINATE
+                ),
+            ));
+        }
+        if let EnvironmentDef::Tank(t) = &self.environment {
+            if far(t.center) {
+                return Err(invalid_owned(
+                    "environment.center",
+                    t.center,
+                    format!("is beyond {} m of the origin", limits::MAX_COORDINATE),
+                ));
+            }
+        }
         // The swimmer must build and, in a tank, fit inside the walls from every start.
         let mut world = World::new(Vec2::ZERO);
         let swimmer = Swimmer::build(&self.swimmer, &mut world, Vec2::ZERO, 0.0).map_err(|e| {
@@ -493,7 +538,6 @@ impl Scenario {
         if let EnvironmentDef::Tank(tank) = &self.environment {
             let reach = swimmer_reach(&world, &swimmer);
             let half = 0.5 * tank.side;
-            let (lo, hi) = self.start_bounds();
             let inside = |p: Vec2| (p - tank.center).abs().max_element() + reach < half;
             if !(inside(lo) && inside(hi)) {
                 return Err(invalid(
