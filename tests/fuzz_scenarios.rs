@@ -95,7 +95,7 @@ fn scenario(k: &Knobs) -> Scenario {
     let mut f = |default: f32| fi.next().copied().flatten().unwrap_or(default);
     let mut ci = k.counts.iter();
     let mut c = |default: u32| ci.next().copied().flatten().unwrap_or(default);
-    let mut water = |f: &mut dyn FnMut(f32) -> f32| {
+    let water = |f: &mut dyn FnMut(f32) -> f32| {
         let mut w = shoal::env::tank::paper_water();
         w.radius = f(w.radius);
         w.density = f(w.density);

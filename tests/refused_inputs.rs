@@ -143,7 +143,7 @@ fn validate_and_run_refuse_each_case_naming_the_field() {
 
 #[test]
 fn the_particle_and_step_limits_are_settable() {
-    // A 20 m tank of 0.03 m particles is about 395,000 particles per group: refused below
+    // A 20 m tank of 0.03 m particles is about 199,000 particles per group: refused below
     // that limit, accepted above it (validation only: nothing is built).
     let text = shipped("tank_swimmer_a").replacen(
         "        groups: 2,",
@@ -152,14 +152,14 @@ fn the_particle_and_step_limits_are_settable() {
     );
     let low = text.replacen(
         "    seed: 1,\n)",
-        "    seed: 1,\n    limits: (max_particles: 300000),\n)",
+        "    seed: 1,\n    limits: (max_particles: 150000),\n)",
         1,
     );
     let e = Scenario::parse(&low, "low.ron").unwrap_err().to_string();
-    assert!(e.contains("above the limit of 300000"), "{e}");
+    assert!(e.contains("above the limit of 150000"), "{e}");
     let high = text.replacen(
         "    seed: 1,\n)",
-        "    seed: 1,\n    limits: (max_particles: 500000),\n)",
+        "    seed: 1,\n    limits: (max_particles: 250000),\n)",
         1,
     );
     Scenario::parse(&high, "high.ron").unwrap();

@@ -373,6 +373,28 @@ impl Scenario {
     }
 
     fn validate_controller(&self) -> ScenarioResult<()> {
+        // A stroke faster than half the step rate is not resolved (and a huge one overflows
+        // its phase to a NaN rest length).
+        let nyquist = std::f32::consts::PI / self.step.dt;
+        let (field, w) = match &self.swimmer {
+            SwimmerSpec::Triangle { pacemaker, .. } => (
+                "swimmer.pacemaker.angular_frequency",
+                pacemaker.angular_frequency,
+            ),
+            SwimmerSpec::Jet { controller, .. } => (
+                "swimmer.controller.angular_frequency",
+                controller.angular_frequency,
+            ),
+        };
+        if w > nyquist {
+            return Err(invalid_owned(
+                field,
+                w,
+                format!(
+                    "rad/s is above pi / dt = {nyquist} rad/s: the step cannot resolve the stroke"
+                ),
+            ));
+        }
         let (shape, prefix) = match &self.swimmer {
             SwimmerSpec::Triangle {
                 body,
