@@ -5,6 +5,9 @@
 //! dotted path of the field at fault. [`Scenario::simulation`] builds run `i`. The format is
 //! documented with an annotated example in `docs/cli.md`.
 
+// `!(a <= b)` on floats is deliberate in the checks below: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod error;
 pub mod locate;
 mod starts;
