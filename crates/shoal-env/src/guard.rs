@@ -182,7 +182,7 @@ impl Guard {
                 ));
             }
         }
-        if self.steps % WATER_CHECK_STEPS != 0 {
+        if !self.steps.is_multiple_of(WATER_CHECK_STEPS) {
             return Ok(());
         }
         if let Some(fluid) = environment.fluid() {
