@@ -5,6 +5,7 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::guard::{WaterHeld, MIN_HELD_CLOUD};
 use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
 use crate::tank::clear_swimmer_volume;
@@ -493,5 +494,13 @@ impl Environment for ParticleCloud {
 
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
         Some(&mut self.fluid)
+    }
+
+    fn water_held(&self) -> Option<WaterHeld> {
+        Some(WaterHeld {
+            held: self.fluid.live_count(),
+            expected: self.target_count,
+            min_fraction: MIN_HELD_CLOUD,
+        })
     }
 }

@@ -24,6 +24,7 @@
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::guard::{WaterHeld, MIN_HELD_CLOSED};
 use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
 use crate::tank::{build_walls, clear_swimmer_volume};
@@ -136,6 +137,7 @@ pub struct MobileTank {
     center: Vec2,
     recycled: u64,
     strays_deleted: u64,
+    particles_at_setup: usize,
 }
 
 impl MobileTank {
@@ -151,6 +153,7 @@ impl MobileTank {
             center: Vec2::ZERO,
             recycled: 0,
             strays_deleted: 0,
+            particles_at_setup: 0,
         })
     }
 
@@ -252,6 +255,7 @@ impl Environment for MobileTank {
                 .create_group(&ParticleGroupDef::new(shape, self.center))?;
         }
         clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        self.particles_at_setup = self.fluid.live_count();
         Ok(())
     }
 
@@ -275,5 +279,14 @@ impl Environment for MobileTank {
 
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
         Some(&mut self.fluid)
+    }
+
+    fn water_held(&self) -> Option<WaterHeld> {
+        // Recycling moves particles across the tank; only strays are lost.
+        Some(WaterHeld {
+            held: self.fluid.live_count(),
+            expected: self.particles_at_setup,
+            min_fraction: MIN_HELD_CLOSED,
+        })
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::guard::{WaterHeld, MIN_HELD_CLOSED};
 use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
 use crate::water::WaterDef;
@@ -111,6 +112,7 @@ pub struct Tank {
     pub def: TankDef,
     fluid: ParticleSystem,
     walls: Option<BodyHandle>,
+    particles_at_setup: usize,
 }
 
 impl Tank {
@@ -122,6 +124,7 @@ impl Tank {
             def,
             fluid,
             walls: None,
+            particles_at_setup: 0,
         })
     }
 
@@ -151,6 +154,7 @@ impl Environment for Tank {
                 .create_group(&ParticleGroupDef::new(shape, d.center))?;
         }
         clear_swimmer_volume(&mut self.fluid, world, swimmer);
+        self.particles_at_setup = self.fluid.live_count();
         Ok(())
     }
 
@@ -164,5 +168,21 @@ impl Environment for Tank {
 
     fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
         Some(&mut self.fluid)
+    }
+
+    fn water_held(&self) -> Option<WaterHeld> {
+        // Inside the walls' outer faces: a particle pressed into a wall is not lost yet.
+        let reach = 0.5 * self.def.side + self.def.wall_thickness;
+        let held = self
+            .fluid
+            .positions()
+            .iter()
+            .filter(|p| (**p - self.def.center).abs().max_element() <= reach)
+            .count();
+        Some(WaterHeld {
+            held,
+            expected: self.particles_at_setup,
+            min_fraction: MIN_HELD_CLOSED,
+        })
     }
 }
