@@ -342,13 +342,6 @@ impl Scenario {
             EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => return Ok(()),
         };
         let diameter = water.diameter();
-        if !(width >= 2.0 * diameter) {
-            return Err(invalid_owned(
-                width_field,
-                width,
-                format!("m of water must be at least two particle diameters ({diameter} m) across"),
-            ));
-        }
         if !(length >= limits::MIN_SWIMMER_DIAMETERS * diameter) {
             return Err(invalid_owned(
                 "environment.water.radius",
@@ -358,6 +351,13 @@ impl Scenario {
                     limits::MIN_SWIMMER_DIAMETERS,
                     length / (2.0 * limits::MIN_SWIMMER_DIAMETERS)
                 ),
+            ));
+        }
+        if !(width >= 2.0 * diameter) {
+            return Err(invalid_owned(
+                width_field,
+                width,
+                format!("m of water must be at least two particle diameters ({diameter} m) across"),
             ));
         }
         let estimate = groups as f64 * limits::lattice_count(width, water.radius);
