@@ -3,7 +3,8 @@
 //! `cargo bench --bench cloud_vs_tank` (about a minute; `-- --quick` for a rough run).
 //! Swimmer B from the same start (centre (−5.75, 0.67) m, heading −1.35 rad, source at the
 //! origin), after its 0.7 s unactuated warm-up, in the 20 m tank (`TankDef::default()`, the
-//! paper's), the particle cloud (`ParticleCloudDef::default()`), the mobile tank
+//! paper's), the default reduced environment (`EnvironmentDef::reduced_default()`, open
+//! water), the particle cloud (`ParticleCloudDef::default()`), the mobile tank
 //! (`MobileTankDef::default()`), drag and no fluid. Each criterion iteration is a block of 50
 //! steps of one warmed-up simulation, which keeps swimming between iterations. After the
 //! runs a table gives the mean time per step, the wall time per simulated second and the
@@ -14,8 +15,8 @@ mod common;
 
 use common::{load_note, pool, quick_criterion, time_blocks, warmed_swimmer_b, Tally};
 use shoal::env::{
-    DragDef, DragEnvironment, Environment, MobileTank, MobileTankDef, NoFluid, ParticleCloud,
-    ParticleCloudDef, Tank, TankDef,
+    DragDef, DragEnvironment, Environment, EnvironmentDef, MobileTank, MobileTankDef, NoFluid,
+    ParticleCloud, ParticleCloudDef, Tank, TankDef,
 };
 
 /// Steps per criterion iteration.
@@ -23,9 +24,14 @@ const BLOCK: u64 = 50;
 
 type Build = fn() -> Box<dyn Environment>;
 
-const ENVIRONMENTS: [(&str, Build); 5] = [
+const ENVIRONMENTS: [(&str, Build); 6] = [
     ("tank_20m", || {
         Box::new(Tank::new(TankDef::default()).expect("tank"))
+    }),
+    ("reduced_default", || {
+        EnvironmentDef::reduced_default()
+            .build()
+            .expect("reduced default")
     }),
     ("cloud", || {
         Box::new(ParticleCloud::new(ParticleCloudDef::default()).expect("cloud"))
@@ -85,5 +91,7 @@ fn print_table(tally: &Tally, particles: &[usize]) {
             );
         }
     }
-    println!("(paper, liquidfun: the cloud 16.5× faster than the 20 m tank; target here ≥ 20×)");
+    println!(
+        "(paper, liquidfun: the cloud 16.5× faster than the 20 m tank; target for the default reduced environment ≥ 30×)"
+    );
 }

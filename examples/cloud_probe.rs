@@ -10,8 +10,8 @@ use clap::{Parser, ValueEnum};
 use glam::Vec2;
 use shoal::env::run::wrap_angle;
 use shoal::env::{
-    DragDef, Environment, EnvironmentDef, MobileTankDef, ParticleCloudDef, Simulation,
-    StepSettings, SwimmerSpec, TankDef, TriangleControl,
+    DragDef, Environment, EnvironmentDef, MobileTankDef, OpenWaterDef, ParticleCloudDef,
+    Simulation, StepSettings, SwimmerSpec, TankDef, TriangleControl,
 };
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
@@ -47,6 +47,7 @@ enum Env {
     Tank,
     Cloud,
     Mobile,
+    Open,
     Drag,
     None,
 }
@@ -57,6 +58,10 @@ enum Kind {
     JetBoth,
     JetRight,
     Idle,
+    RightLead,
+    LeftLead,
+    AntiPhase,
+    Slow,
 }
 
 #[derive(Parser, Debug)]
@@ -68,6 +73,9 @@ struct Args {
     /// Simulated time, s.
     #[arg(long, default_value_t = 5.7)]
     duration: f64,
+    /// Time the speeds are measured from, s (the pacemaker starts at 0.7 s).
+    #[arg(long, default_value_t = 0.7)]
+    from: f64,
     /// Seconds between printed lines.
     #[arg(long, default_value_t = 1.0)]
     every: f64,
@@ -95,6 +103,30 @@ struct Args {
     /// Jet swimmer's motor torque limit, N m (default: the def's).
     #[arg(long)]
     torque: Option<f32>,
+    /// Open water / cloud margin, body lengths (default: the def's).
+    #[arg(long)]
+    reach: Option<f32>,
+    /// Open water sponge rate, 1/s.
+    #[arg(long)]
+    sponge: Option<f32>,
+    /// Open water sponge width, m.
+    #[arg(long)]
+    sponge_width: Option<f32>,
+    /// Open water ring width, diameters.
+    #[arg(long)]
+    ring: Option<f32>,
+    /// Open water fill, particles per lattice cell.
+    #[arg(long)]
+    fill: Option<f32>,
+    /// Open water ring hold time, s.
+    #[arg(long)]
+    hold: Option<f32>,
+    /// Open water follow slack, m.
+    #[arg(long)]
+    slack: Option<f32>,
+    /// Radius of the region around the swimmer's centre where water is sampled, m.
+    #[arg(long, default_value_t = 1.6)]
+    near: f32,
     /// Seed of the cloud's RNG.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -138,24 +170,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .num_threads(args.threads)
         .build_global()?;
     let spec = match args.swimmer {
-        Kind::Triangle | Kind::Idle => SwimmerSpec::Triangle {
-            body: TriangleSwimmerDef::default(),
-            pacemaker: Pacemaker::default(),
-            control: TriangleControl::OpenLoop(SideDrive {
-                amplitude_left: if matches!(args.swimmer, Kind::Idle) {
-                    0.0
-                } else {
-                    0.5
-                },
-                amplitude_right: if matches!(args.swimmer, Kind::Idle) {
-                    0.0
-                } else {
-                    0.5
-                },
-                phase_left: 0.0,
-                phase_right: 0.0,
-            }),
-        },
+        Kind::Triangle
+        | Kind::Idle
+        | Kind::RightLead
+        | Kind::LeftLead
+        | Kind::AntiPhase
+        | Kind::Slow => {
+            let a = if matches!(args.swimmer, Kind::Idle) {
+                0.0
+            } else {
+                0.5
+            };
+            let (phase_left, phase_right) = match args.swimmer {
+                Kind::RightLead => (0.0, std::f32::consts::FRAC_PI_2),
+                Kind::LeftLead => (std::f32::consts::FRAC_PI_2, 0.0),
+                Kind::AntiPhase => (0.0, std::f32::consts::PI),
+                _ => (0.0, 0.0),
+            };
+            let mut pacemaker = Pacemaker::default();
+            if matches!(args.swimmer, Kind::Slow) {
+                pacemaker.angular_frequency = std::f32::consts::TAU;
+            }
+            SwimmerSpec::Triangle {
+                body: TriangleSwimmerDef::default(),
+                pacemaker,
+                control: TriangleControl::OpenLoop(SideDrive {
+                    amplitude_left: a,
+                    amplitude_right: a,
+                    phase_left,
+                    phase_right,
+                }),
+            }
+        }
         Kind::JetBoth | Kind::JetRight => SwimmerSpec::Jet {
             body: JetSwimmerDef {
                 max_motor_torque: args
@@ -205,6 +251,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .unwrap_or(MobileTankDef::default().follow_time_constant),
             ..MobileTankDef::default()
         }),
+        Env::Open => {
+            let mut d = OpenWaterDef {
+                side: args.side,
+                ..OpenWaterDef::default()
+            };
+            if let Some(x) = args.reach {
+                d.reach_body_lengths = x;
+            }
+            if let Some(x) = args.sponge {
+                d.sponge_rate = x;
+            }
+            if let Some(x) = args.sponge_width {
+                d.sponge_width = x;
+            }
+            if let Some(x) = args.ring {
+                d.ring_diameters = x;
+            }
+            if let Some(x) = args.fill {
+                d.fill = x;
+            }
+            if let Some(x) = args.hold {
+                d.ring_hold_time = x;
+            }
+            if let Some(x) = args.slack {
+                d.follow_slack = x;
+            }
+            EnvironmentDef::OpenWater(d)
+        }
         Env::Drag => EnvironmentDef::Drag(DragDef::default()),
         Env::None => EnvironmentDef::NoFluid,
     };
@@ -213,7 +287,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sim = Simulation::new(&spec, Vec2::ZERO, 0.0, env.build()?, source, settings)?;
     let steps = (args.duration / settings.dt as f64).round() as u64;
     let every = ((args.every / settings.dt as f64).round() as u64).max(1);
-    let start_step = (0.7 / settings.dt as f64).round() as u64;
+    let start_step = (args.from / settings.dt as f64).round() as u64;
     let mut heading = sim.pose().heading;
     let mut last = heading;
     let (mut p0, mut h0, mut dir0) = (sim.pose().center, heading, Vec2::X);
@@ -260,7 +334,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .map(|v| v.length())
                     .fold(0.0, f32::max)
             });
-            println!("t {:5.2} s  fastest particle {vmax:.1} m/s", sim.time());
+            let (nw, nv, nn) = sim.environment.fluid().map_or((0.0, Vec2::ZERO, 0), |f| {
+                let (mut w, mut v, mut n) = (0.0f32, Vec2::ZERO, 0usize);
+                for s in 0..f.len() {
+                    if f.colors()[s] != 3 && f.positions()[s].distance(pose.center) < args.near {
+                        w += f.weights()[s];
+                        v += f.velocities()[s];
+                        n += 1;
+                    }
+                }
+                let k = n.max(1) as f32;
+                (w / k, v / k, n)
+            });
+            println!(
+                "t {:5.2} s  fastest particle {vmax:.1} m/s  near: n {nn} mean weight {nw:.3} water v ({:5.2}, {:5.2})",
+                sim.time(),
+                nv.x,
+                nv.y
+            );
             println!(
                 "t {:5.2} s  water v ({:5.2}, {:5.2})  centre ({:7.3}, {:7.3})  heading {:7.3}  n {:5}  box x [{:6.1}, {:6.1}] y [{:6.1}, {:6.1}]  mean offset ({:5.2}, {:5.2})  r50/90/99 {:.2} {:.2} {:.2}",
                 sim.time(), vbar.x, vbar.y, pose.center.x, pose.center.y, heading, sim.sample().particles,

@@ -1,4 +1,4 @@
-//! Environments (tank, particle cloud, mobile tank, drag, no fluid), the coupled world step and run records for shoal.
+//! Environments (tank, particle cloud, mobile tank, open water, drag, no fluid), the coupled world step and run records for shoal.
 //!
 //! The step order lives in one place, [`Simulation::step`].
 
@@ -8,6 +8,7 @@ pub mod environment;
 pub mod error;
 pub mod mobile_tank;
 pub mod no_fluid;
+pub mod open_water;
 pub mod record;
 pub mod run;
 pub mod scenario;
@@ -23,6 +24,7 @@ pub use environment::Environment;
 pub use error::{EnvError, EnvResult};
 pub use mobile_tank::{MobileTank, MobileTankDef};
 pub use no_fluid::NoFluid;
+pub use open_water::{OpenWater, OpenWaterDef};
 pub use record::{read_trajectory, Recorder, Sample};
 pub use run::{run_recorded, RunSummary};
 pub use scenario::{EnvironmentDef, Scenario, ScenarioError, Start, Starts};

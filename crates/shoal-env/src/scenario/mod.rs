@@ -18,6 +18,7 @@ use crate::environment::Environment;
 use crate::error::EnvError;
 use crate::mobile_tank::{MobileTank, MobileTankDef};
 use crate::no_fluid::NoFluid;
+use crate::open_water::{OpenWater, OpenWaterDef};
 use crate::simulation::{Simulation, StepSettings};
 use crate::swimmer::{Swimmer, SwimmerSpec, TriangleControl};
 use crate::tank::{Tank, TankDef};
@@ -39,6 +40,9 @@ pub enum EnvironmentDef {
     Cloud(ParticleCloudDef),
     /// A small walled tank that follows the swimmer.
     MobileTank(MobileTankDef),
+    /// A patch of still water around the swimmer bounded by anchored water at the tank's fill
+    /// (the default reduced environment, [`EnvironmentDef::reduced_default`]).
+    OpenWater(OpenWaterDef),
     /// Quadratic drag, no particles.
     Drag(DragDef),
     /// Bodies only.
@@ -46,12 +50,20 @@ pub enum EnvironmentDef {
 }
 
 impl EnvironmentDef {
+    /// The default reduced environment: the cheapest environment measured to swim like the
+    /// 20 m tank (docs/accuracy.md, "The default reduced environment"). Use it for runs that
+    /// need the tank's behaviour at a fraction of its cost; `Cloud` stays the paper's model.
+    pub fn reduced_default() -> EnvironmentDef {
+        EnvironmentDef::OpenWater(OpenWaterDef::default())
+    }
+
     /// A fresh environment.
     pub fn build(&self) -> Result<Box<dyn Environment>, EnvError> {
         Ok(match self {
             EnvironmentDef::Tank(def) => Box::new(Tank::new(def.clone())?),
             EnvironmentDef::Cloud(def) => Box::new(ParticleCloud::new(def.clone())?),
             EnvironmentDef::MobileTank(def) => Box::new(MobileTank::new(def.clone())?),
+            EnvironmentDef::OpenWater(def) => Box::new(OpenWater::new(def.clone())?),
             EnvironmentDef::Drag(def) => Box::new(DragEnvironment::new(*def)),
             EnvironmentDef::NoFluid => Box::new(NoFluid),
         })
@@ -71,6 +83,7 @@ impl EnvironmentDef {
             EnvironmentDef::Tank(_) => "tank",
             EnvironmentDef::Cloud(_) => "cloud",
             EnvironmentDef::MobileTank(_) => "mobile_tank",
+            EnvironmentDef::OpenWater(_) => "open_water",
             EnvironmentDef::Drag(_) => "drag",
             EnvironmentDef::NoFluid => "no_fluid",
         }
@@ -216,6 +229,10 @@ impl Scenario {
             })?,
             EnvironmentDef::MobileTank(def) => def.validate().map_err(|e| {
                 let e = relocate(e, "MobileTankDef", "environment");
+                relocate_invalid(e, "ParticleSystemDef", "environment.water")
+            })?,
+            EnvironmentDef::OpenWater(def) => def.validate().map_err(|e| {
+                let e = relocate(e, "OpenWaterDef", "environment");
                 relocate_invalid(e, "ParticleSystemDef", "environment.water")
             })?,
             EnvironmentDef::Drag(def) => def
