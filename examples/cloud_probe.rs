@@ -334,7 +334,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .map(|v| v.length())
                     .fold(0.0, f32::max)
             });
-            let (nw, nv, nn) = sim.environment.fluid().map_or((0.0, Vec2::ZERO, 0), |f| {
+            let (nw, nv, nn) = sim.environment().fluid().map_or((0.0, Vec2::ZERO, 0), |f| {
                 let (mut w, mut v, mut n) = (0.0f32, Vec2::ZERO, 0usize);
                 for s in 0..f.len() {
                     if f.colors()[s] != 3 && f.positions()[s].distance(pose.center) < args.near {

@@ -44,6 +44,7 @@ pub fn env_label(env: &EnvironmentDef) -> String {
         EnvironmentDef::NoFluid => "no fluid".into(),
         EnvironmentDef::Cloud(_) => "cloud".into(),
         EnvironmentDef::MobileTank(_) => "mobile tank".into(),
+        EnvironmentDef::OpenWater(_) => "open water".into(),
     }
 }
 

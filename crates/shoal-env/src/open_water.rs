@@ -21,11 +21,13 @@
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
 use crate::error::{invalid, EnvResult};
+use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
-use crate::tank::{clear_swimmer_volume, paper_water};
+use crate::tank::clear_swimmer_volume;
+use crate::water::WaterDef;
 use glam::{IVec2, Vec2};
 use serde::{Deserialize, Serialize};
-use shoal_particles::{ParticleHandle, ParticleSystem, ParticleSystemDef};
+use shoal_particles::{ParticleHandle, ParticleSystem};
 use shoal_rigid::World;
 
 /// Open water's parameters.
@@ -68,7 +70,7 @@ pub struct OpenWaterDef {
     /// Colour tag of ring particles (it identifies them; must differ from `water_color`).
     pub ring_color: u32,
     /// The water.
-    pub water: ParticleSystemDef,
+    pub water: WaterDef,
 }
 
 impl Default for OpenWaterDef {
@@ -84,7 +86,7 @@ impl Default for OpenWaterDef {
             sponge_width: 0.3,
             water_color: 0,
             ring_color: 3,
-            water: paper_water(),
+            water: WaterDef::default(),
         }
     }
 }
@@ -160,7 +162,7 @@ impl OpenWater {
     /// Open water from `def` (the water is created at setup, around the swimmer).
     pub fn new(def: OpenWaterDef) -> EnvResult<OpenWater> {
         def.validate()?;
-        let fluid = ParticleSystem::new(def.water.clone())?;
+        let fluid = ParticleSystem::new(def.water.particle_def(&StepSettings::default()))?;
         // `fill` particles per lattice cell of liquidfun's stride.
         let stride = 0.75 * def.water.diameter();
         let spacing = stride / def.fill.sqrt();
@@ -309,7 +311,13 @@ impl Environment for OpenWater {
         "open_water"
     }
 
-    fn setup(&mut self, world: &mut World, swimmer: &Swimmer) -> EnvResult<()> {
+    fn setup(
+        &mut self,
+        world: &mut World,
+        swimmer: &Swimmer,
+        step: &StepSettings,
+    ) -> EnvResult<()> {
+        self.fluid = ParticleSystem::new(self.def.water.particle_def(step))?;
         let d = &self.def;
         let side = side_around_swimmer(
             world,

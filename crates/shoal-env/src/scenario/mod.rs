@@ -73,7 +73,10 @@ impl EnvironmentDef {
     pub fn has_fluid(&self) -> bool {
         matches!(
             self,
-            EnvironmentDef::Tank(_) | EnvironmentDef::Cloud(_) | EnvironmentDef::MobileTank(_)
+            EnvironmentDef::Tank(_)
+                | EnvironmentDef::Cloud(_)
+                | EnvironmentDef::MobileTank(_)
+                | EnvironmentDef::OpenWater(_)
         )
     }
 
