@@ -9,6 +9,11 @@
 //! the fluid's share of the kick is about a hundredth (docs/liquidfun-differences.md, "The
 //! wall hard case"). The tests that state the wanted behaviour fail on the current code in
 //! both modes and are ignored until the model is changed; the two that pin the cause pass.
+//! A force limit on the actuated sides (`EdgeSpring::max_force`) does not remove the kick: the
+//! actuators push off the wall with no more force than they use in open water (6.2 kN for the
+//! sync gait, up to 36.7 kN for the other gaits), so a limit that leaves open water untouched
+//! is never reached at the wall, and limits far below it (2 kN, 500 N dry) still leave a kick
+//! (`dry_wall_kick_against_the_force_limit`, `open_water_actuator_forces_reach_the_wall_kicks`).
 //! Run them with `cargo test --release --test wall_hard_case -- --ignored --nocapture`
 //! (minutes: each tank run is some seconds of simulated time).
 //!
@@ -22,16 +27,33 @@ use glam::Vec2;
 use shoal_env::{Environment, Simulation, StepSettings, Swimmer, SwimmerSpec, Tank, TankDef};
 use shoal_particles::SolverMode;
 use shoal_swimmers::jet::{JetController, JetSwimmerDef};
-use shoal_swimmers::StrokeShape;
+use shoal_swimmers::triangle::{LEFT_SIDE, RIGHT_SIDE};
+use shoal_swimmers::{Chemotaxis, StrokeShape};
 
 /// Samples per speed window: 0.14 s, one jet stroke (45 rad/s) and two triangle strokes
 /// (90 rad/s), so the strokes' own back-and-forth (the jet's centroid swings at 11 m/s within
 /// a stroke in open water) averages out and what is left is travel.
 const WINDOW: usize = 14;
 
+/// Largest force (N) the triangle's actuated sides exert in the step just taken: the joint's
+/// accumulated impulse over the step length. 0 for a swimmer without actuated springs.
+fn actuator_force(sim: &Simulation) -> f32 {
+    let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
+        return 0.0;
+    };
+    [LEFT_SIDE, RIGHT_SIDE]
+        .iter()
+        .map(|&i| {
+            let joint = sim.world().joint(swimmer.body.springs[i]);
+            joint.as_distance().unwrap().impulse().abs() / sim.settings().dt
+        })
+        .fold(0.0, f32::max)
+}
+
 /// Peak centroid speed (m/s, displacement over [`WINDOW`] 10 ms samples, once the strokes
-/// start at 0.7 s), the farthest distance reached along `heading` and the rebound from it (m)
-/// of `spec` started at `center` facing `heading` in a `side` m tank in `mode`.
+/// start at 0.7 s), the farthest distance reached along `heading` and the rebound from it (m),
+/// and the peak actuator force once the strokes start (N, every step) of `spec` started at
+/// `center` facing `heading` in a `side` m tank in `mode`.
 fn wall_run(
     spec: &SwimmerSpec,
     side: f32,
@@ -39,7 +61,28 @@ fn wall_run(
     heading: f32,
     mode: SolverMode,
     seconds: f64,
-) -> (f32, f32, f32) {
+) -> (f32, f32, f32, f32) {
+    tank_run(
+        spec,
+        side,
+        center,
+        heading,
+        mode,
+        seconds,
+        Vec2::new(100.0, 0.0),
+    )
+}
+
+/// [`wall_run`] with the chemical source at `source`.
+fn tank_run(
+    spec: &SwimmerSpec,
+    side: f32,
+    center: Vec2,
+    heading: f32,
+    mode: SolverMode,
+    seconds: f64,
+    source: Vec2,
+) -> (f32, f32, f32, f32) {
     let def = TankDef {
         side,
         ..TankDef::default()
@@ -49,14 +92,18 @@ fn wall_run(
         particle_mode: mode,
         ..StepSettings::default()
     };
-    let source = Vec2::new(100.0, 0.0);
     let mut sim = Simulation::new(spec, center, heading, env, source, settings).unwrap();
     let along = Vec2::from_angle(heading);
-    let (mut peak, mut far, mut rebound) = (0.0f32, f32::MIN, 0.0f32);
+    let (mut peak, mut far, mut rebound, mut force) = (0.0f32, f32::MIN, 0.0f32, 0.0f32);
     let mut trail = [sim.pose().center; WINDOW];
     let samples = (seconds / 0.01).round() as usize;
     for i in 0..samples {
-        sim.run(10).unwrap();
+        for _ in 0..10 {
+            sim.run(1).unwrap();
+            if i >= 70 {
+                force = force.max(actuator_force(&sim));
+            }
+        }
         let c = sim.pose().center;
         if i >= 70 + WINDOW {
             let window = WINDOW as f32 * 0.01;
@@ -67,8 +114,11 @@ fn wall_run(
         far = far.max(x);
         rebound = rebound.max(far - x);
     }
-    eprintln!("{mode:?}: peak {peak:.2} m/s, farthest {far:.2} m, rebound {rebound:.2} m");
-    (peak, far, rebound)
+    eprintln!(
+        "{mode:?}: peak {peak:.2} m/s, farthest {far:.2} m, rebound {rebound:.2} m, \
+         actuator force {force:.0} N"
+    );
+    (peak, far, rebound, force)
 }
 
 fn sync_gait() -> SwimmerSpec {
@@ -80,8 +130,8 @@ fn sync_gait() -> SwimmerSpec {
 #[ignore = "fails in both modes: the swimmer is shot back from the wall (see module doc)"]
 fn sync_gait_meets_the_wall_without_a_shot() {
     let run = |mode| wall_run(&sync_gait(), 8.0, Vec2::ZERO, 0.0, mode, 5.5);
-    let (peak_lf, far_lf, rebound_lf) = run(SolverMode::LiquidfunOrder);
-    let (peak_p, far_p, rebound_p) = run(SolverMode::Parallel);
+    let (peak_lf, far_lf, rebound_lf, _) = run(SolverMode::LiquidfunOrder);
+    let (peak_p, far_p, rebound_p, _) = run(SolverMode::Parallel);
     // It must have reached the wall (the front node is 1.15 m ahead of the centroid; the
     // wall is at 4 m) for the test to mean anything.
     assert!(
@@ -109,7 +159,7 @@ fn sync_gait_meets_the_wall_at_any_phase() {
     for x0 in [-0.4, -0.2, 0.2, 0.4] {
         for mode in [SolverMode::LiquidfunOrder, SolverMode::Parallel] {
             eprint!("start x {x0}: ");
-            let (peak, _, rebound) =
+            let (peak, _, rebound, _) =
                 wall_run(&sync_gait(), 8.0, Vec2::new(x0, 0.0), 0.0, mode, 5.5);
             if peak > 3.5 || rebound >= 3.0 {
                 failures.push(format!(
@@ -135,8 +185,8 @@ fn jet_swimmer_in_a_corner_stays_bounded() {
     };
     let heading = std::f32::consts::FRAC_PI_4;
     for mode in [SolverMode::Parallel, SolverMode::LiquidfunOrder] {
-        let (open, _, _) = wall_run(&spec, 8.0, Vec2::splat(-1.5), heading, mode, 3.0);
-        let (peak, _, _) = wall_run(&spec, 6.0, Vec2::splat(1.2), heading, mode, 5.0);
+        let (open, _, _, _) = wall_run(&spec, 8.0, Vec2::splat(-1.5), heading, mode, 3.0);
+        let (peak, _, _, _) = wall_run(&spec, 6.0, Vec2::splat(1.2), heading, mode, 5.0);
         assert!(
             peak <= open + 1.0,
             "{mode:?}: jet peak centroid speed {peak} m/s in the corner, {open} m/s in open water"
@@ -158,7 +208,7 @@ fn spinning_swimmer_in_a_corner_stays_bounded() {
     );
     let heading = std::f32::consts::FRAC_PI_4;
     for mode in [SolverMode::Parallel, SolverMode::LiquidfunOrder] {
-        let (peak, _, _) = wall_run(&spec, 6.0, Vec2::splat(1.6), heading, mode, 5.0);
+        let (peak, _, _, _) = wall_run(&spec, 6.0, Vec2::splat(1.6), heading, mode, 5.0);
         assert!(
             peak <= 3.5,
             "{mode:?}: spinning peak centroid speed {peak} m/s"
@@ -174,25 +224,67 @@ fn spinning_swimmer_in_a_corner_stays_bounded() {
 /// contact is changed so that this fails, update the module doc and un-ignore the tests above.
 #[test]
 fn the_wall_kick_needs_no_water() {
-    let spec = sync_gait();
+    let (peak, force) = dry_wall_kick(&sync_gait());
+    eprintln!("no water: peak mass-centre speed {peak:.2} m/s, actuator force {force:.0} N");
+    // Far above anything the strokes reach in open water (below 2 m/s): 10 m/s.
+    assert!(peak > 10.0, "peak mass-centre speed {peak} m/s");
+}
+
+/// The sync gait with its actuated sides limited to `max_force` (N).
+fn limited_sync_gait(max_force: f32) -> SwimmerSpec {
+    let mut spec = sync_gait();
+    if let SwimmerSpec::Triangle { body, .. } = &mut spec {
+        body.actuated_spring.max_force = max_force;
+    }
+    spec
+}
+
+/// Peak mass-centre speed (m/s) and peak actuator force (N, after 0.7 s) of `spec` started
+/// with its centroid 1.4 m from a wall of the 8 m tank's walls, without water, over 3 s.
+fn dry_wall_kick(spec: &SwimmerSpec) -> (f32, f32) {
     let settings = StepSettings::default();
     let env = Box::new(WallsOnly);
     let source = Vec2::new(100.0, 0.0);
     let start = Vec2::new(4.0 - 1.4, 0.0);
-    let mut sim = Simulation::new(&spec, start, 0.0, env, source, settings).unwrap();
+    let mut sim = Simulation::new(spec, start, 0.0, env, source, settings).unwrap();
     let bodies = sim.swimmer().bodies();
-    let mut peak = 0.0f32;
-    for _ in 0..300 {
-        sim.run(10).unwrap();
+    let (mut peak, mut force) = (0.0f32, 0.0f32);
+    for i in 0..3000 {
+        sim.run(1).unwrap();
+        if i >= 700 {
+            force = force.max(actuator_force(&sim));
+        }
         let (m, p) = bodies.iter().fold((0.0, Vec2::ZERO), |(m, p), &b| {
             let body = sim.world().body(b);
             (m + body.mass(), p + body.mass() * body.linear_velocity())
         });
         peak = peak.max((p / m).length());
     }
-    eprintln!("no water: peak mass-centre speed {peak:.2} m/s");
-    // Far above anything the strokes reach in open water (below 2 m/s): 10 m/s.
-    assert!(peak > 10.0, "peak mass-centre speed {peak} m/s");
+    (peak, force)
+}
+
+/// The dry wall kick against the actuator force limit: prints the peak mass-centre speed for
+/// a range of limits (the figures in docs/liquidfun-differences.md).
+#[test]
+#[ignore = "a scan that prints figures"]
+fn dry_wall_kick_against_the_force_limit() {
+    for limit in [
+        f32::INFINITY,
+        40000.0,
+        20000.0,
+        10000.0,
+        7000.0,
+        5000.0,
+        3000.0,
+        2000.0,
+        1000.0,
+        500.0,
+    ] {
+        let (peak, force) = dry_wall_kick(&limited_sync_gait(limit));
+        eprintln!(
+            "limit {limit} N: peak mass-centre speed {peak:.2} m/s, actuator force {force:.0} N"
+        );
+    }
 }
 
 /// Where the kick comes from, step by step (8 m tank, the gait from the centre, both modes):
@@ -265,6 +357,92 @@ fn the_wall_kick_is_the_rigid_contact() {
             "{mode:?}: rigid impulse {rigid_max} N s against the fluid's {fluid_max} N s"
         );
     }
+}
+
+/// Why an actuator force limit cannot remove the kick: the actuated sides' peak force in open
+/// water (10 m tank, started 2 m behind the centre so that no scale comes near a wall in 3 s,
+/// default mode, unlimited actuators), for the shipped gaits and Swimmers A, B and C, reaches
+/// the actuator force of the dry wall kick. Measured: sync 90 rad/s 6,219 N, sync 1 Hz
+/// 35,413 N, anti-phase 9,356 N, right lead 36,688 N, A 36,448 N, B 29,507 N, C 35,475 N;
+/// the dry kick 9,543 N, and with water, in the 8 m tank, 6,231 N (sync gait). So any limit
+/// that leaves open water untouched is above the wall forces. About 10 minutes (7 tank runs).
+#[test]
+#[ignore = "long: seven tank runs; prints the open-water actuator forces"]
+fn open_water_actuator_forces_reach_the_wall_kicks() {
+    use std::f32::consts::{FRAC_PI_2, PI, TAU};
+    let gait = shoal::experiments::open_loop_gait;
+    let source = Vec2::new(0.0, 3.0);
+    let cases = [
+        ("sync 90 rad/s", gait(0.0, 0.0, 90.0, StrokeShape::Sine)),
+        ("sync 1 Hz", gait(0.0, 0.0, TAU, StrokeShape::Sine)),
+        ("anti-phase", gait(0.0, PI, 90.0, StrokeShape::Sine)),
+        ("right lead", gait(0.0, FRAC_PI_2, 90.0, StrokeShape::Sine)),
+        ("Swimmer A", SwimmerSpec::chemotaxis(Chemotaxis::SwimmerA)),
+        ("Swimmer B", SwimmerSpec::chemotaxis(Chemotaxis::SwimmerB)),
+        ("Swimmer C", SwimmerSpec::chemotaxis(Chemotaxis::SwimmerC)),
+    ];
+    let start = Vec2::new(-2.0, 0.0);
+    let mut worst = 0.0f32;
+    for (name, spec) in cases {
+        eprint!("{name}: ");
+        let mode = SolverMode::Parallel;
+        let (_, _, _, force) = tank_run(&spec, 10.0, start, 0.0, mode, 3.0, source);
+        worst = worst.max(force);
+    }
+    let (_, kick) = dry_wall_kick(&sync_gait());
+    eprintln!("open water: peak actuator force {worst:.0} N; dry wall kick {kick:.0} N");
+    assert!(
+        worst >= kick,
+        "open water {worst} N below the wall kick's {kick} N: a limit between them would do"
+    );
+}
+
+/// The limit read from `SHOAL_SCAN_LIMIT` (N; infinite when unset), for the two scans below,
+/// which are run one process per limit.
+fn scan_limit() -> f32 {
+    std::env::var("SHOAL_SCAN_LIMIT").map_or(f32::INFINITY, |v| v.parse().unwrap())
+}
+
+/// The sync gait from the centre of the 8 m tank (`LiquidfunOrder`, where this start is shot
+/// back) with the actuator limit `SHOAL_SCAN_LIMIT`: prints peak, rebound and the actuator
+/// force. One tank run.
+#[test]
+#[ignore = "a scan that prints figures"]
+fn sync_gait_at_the_wall_against_the_force_limit() {
+    let limit = scan_limit();
+    eprint!("limit {limit} N: ");
+    let spec = limited_sync_gait(limit);
+    wall_run(&spec, 8.0, Vec2::ZERO, 0.0, SolverMode::LiquidfunOrder, 5.5);
+}
+
+/// The sync gait's open-water speed with the actuator limit `SHOAL_SCAN_LIMIT`: centroid
+/// displacement along +x from 2 s to 5 s over 3 s, 10 m tank, started 3.5 m behind the
+/// centre (the front stays 1 m from the wall), default mode. One tank run.
+#[test]
+#[ignore = "a scan that prints figures"]
+fn sync_gait_speed_against_the_force_limit() {
+    let limit = scan_limit();
+    let def = TankDef {
+        side: 10.0,
+        ..TankDef::default()
+    };
+    let env = Box::new(Tank::new(def).unwrap());
+    let source = Vec2::new(100.0, 0.0);
+    let spec = limited_sync_gait(limit);
+    let start = Vec2::new(-3.5, 0.0);
+    let s = StepSettings {
+        particle_mode: SolverMode::Parallel,
+        ..StepSettings::default()
+    };
+    let mut sim = Simulation::new(&spec, start, 0.0, env, source, s).unwrap();
+    sim.run(2000).unwrap();
+    let x2 = sim.pose().center.x;
+    sim.run(3000).unwrap();
+    let x5 = sim.pose().center.x;
+    eprintln!(
+        "limit {limit} N: x {x2:.3} m at 2 s, {x5:.3} m at 5 s, speed {:.3} m/s",
+        (x5 - x2) / 3.0
+    );
 }
 
 /// The 8 m tank's walls and no water.

@@ -68,6 +68,15 @@ pub(crate) fn check_non_negative(field: &'static str, v: f32) -> RigidResult<()>
     }
 }
 
+/// Checks a force limit: > 0, infinity allowed (no limit), NaN refused.
+pub(crate) fn check_max_force(field: &'static str, v: f32) -> RigidResult<()> {
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be > 0 (infinite for no limit)"))
+    }
+}
+
 /// Checks that a scalar is finite and > 0.
 pub(crate) fn check_positive(field: &'static str, v: f32) -> RigidResult<()> {
     if v.is_finite() && v > 0.0 {

@@ -22,6 +22,11 @@ pub struct EdgeSpring {
     pub damping_ratio: f32,
     /// Whether a controller drives this edge's rest length.
     pub actuated: bool,
+    /// Largest force the edge's spring may exert, N (> 0; infinite = no limit, the paper's
+    /// model). An actuator of bounded strength: see `DistanceJointDef::max_force`. Left out of
+    /// a scenario, no limit.
+    #[serde(default = "shoal_rigid::joints::unlimited_force")]
+    pub max_force: f32,
 }
 
 /// One edge of the structure, between vertices `a` and `b`.
@@ -157,6 +162,13 @@ impl SoftBodyDef {
                     "must be finite and >= 0",
                 ));
             }
+            if !(e.spring.max_force > 0.0) {
+                return Err(invalid(
+                    "EdgeSpring.max_force",
+                    e.spring.max_force,
+                    "must be > 0 (infinite for no limit)",
+                ));
+            }
         }
         for t in &self.triangles {
             for k in 0..3 {
@@ -285,6 +297,7 @@ impl SoftBodyDef {
                 length,
                 frequency_hz: e.spring.frequency_hz,
                 damping_ratio: e.spring.damping_ratio,
+                max_force: e.spring.max_force,
                 collide_connected: false,
             }))?);
             base_lengths.push(length);

@@ -49,11 +49,13 @@ impl Default for TriangleSwimmerDef {
                 frequency_hz: 100.0,
                 damping_ratio: 1.0,
                 actuated: true,
+                max_force: f32::INFINITY,
             },
             passive_spring: EdgeSpring {
                 frequency_hz: 10.0,
                 damping_ratio: 1.0,
                 actuated: false,
+                max_force: f32::INFINITY,
             },
             node_radius: 0.005,
             node_mass: 1.0,

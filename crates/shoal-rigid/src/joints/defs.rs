@@ -6,7 +6,9 @@
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{check_finite, check_finite_vec, check_non_negative, invalid, RigidResult};
+use crate::error::{
+    check_finite, check_finite_vec, check_max_force, check_non_negative, invalid, RigidResult,
+};
 use crate::handle::BodyHandle;
 use crate::math::Transform;
 
@@ -27,8 +29,20 @@ pub struct DistanceJointDef {
     pub frequency_hz: f32,
     /// Damping ratio (1 = critical).
     pub damping_ratio: f32,
+    /// Largest force the joint may apply along its line, N (> 0; infinite = no limit, as in
+    /// Box2D). A shoal extension, not in Box2D 2.3: the accumulated impulse of a step is
+    /// clamped to ±`max_force`·dt, as Box2D clamps a motor's. A finite limit makes the joint an
+    /// actuator of bounded strength, which can no longer push off an obstacle with whatever
+    /// force it takes to reach its rest length.
+    #[serde(default = "unlimited_force")]
+    pub max_force: f32,
     /// Whether the two bodies may collide with each other.
     pub collide_connected: bool,
+}
+
+/// The default [`DistanceJointDef::max_force`]: no limit.
+pub fn unlimited_force() -> f32 {
+    f32::INFINITY
 }
 
 impl DistanceJointDef {
@@ -42,6 +56,7 @@ impl DistanceJointDef {
             length: 1.0,
             frequency_hz: 0.0,
             damping_ratio: 0.0,
+            max_force: f32::INFINITY,
             collide_connected: false,
         }
     }
@@ -69,7 +84,8 @@ impl DistanceJointDef {
         check_finite_vec("DistanceJointDef.local_anchor_b", self.local_anchor_b)?;
         check_non_negative("DistanceJointDef.length", self.length)?;
         check_non_negative("DistanceJointDef.frequency_hz", self.frequency_hz)?;
-        check_non_negative("DistanceJointDef.damping_ratio", self.damping_ratio)
+        check_non_negative("DistanceJointDef.damping_ratio", self.damping_ratio)?;
+        check_max_force("DistanceJointDef.max_force", self.max_force)
     }
 }
 

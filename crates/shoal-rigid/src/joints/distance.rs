@@ -6,7 +6,7 @@
 
 use glam::Vec2;
 
-use crate::error::{check_non_negative, RigidResult};
+use crate::error::{check_max_force, check_non_negative, RigidResult};
 use crate::math::{cross, cross_sv, normalize, Rot};
 use crate::settings::{LINEAR_SLOP, MAX_LINEAR_CORRECTION};
 use crate::solver_data::{SolverBody, SolverData};
@@ -21,6 +21,8 @@ pub struct DistanceJoint {
     length: f32,
     frequency_hz: f32,
     damping_ratio: f32,
+    /// Largest force along the line, N (infinite = none; a shoal extension).
+    max_force: f32,
     /// Accumulated impulse along `u`, N s (kept between steps for warm starting).
     impulse: f32,
     gamma: f32,
@@ -41,6 +43,7 @@ impl DistanceJoint {
             length: def.length,
             frequency_hz: def.frequency_hz,
             damping_ratio: def.damping_ratio,
+            max_force: def.max_force,
             impulse: 0.0,
             gamma: 0.0,
             bias: 0.0,
@@ -96,6 +99,19 @@ impl DistanceJoint {
     pub fn set_damping_ratio(&mut self, ratio: f32) -> RigidResult<()> {
         check_non_negative("DistanceJoint.damping_ratio", ratio)?;
         self.damping_ratio = ratio;
+        Ok(())
+    }
+
+    /// Largest force along the line, N (infinite = no limit).
+    pub fn max_force(&self) -> f32 {
+        self.max_force
+    }
+
+    /// Sets the largest force along the line, N (> 0, may be infinite); takes effect at the
+    /// next step.
+    pub fn set_max_force(&mut self, force: f32) -> RigidResult<()> {
+        check_max_force("DistanceJoint.max_force", force)?;
+        self.max_force = force;
         Ok(())
     }
 
@@ -182,8 +198,21 @@ impl DistanceJoint {
         let vpb = vb + cross_sv(wb, self.r_b);
         let cdot = self.u.dot(vpb - vpa);
 
-        let impulse = -self.mass * (cdot + self.bias + self.gamma * self.impulse);
-        self.impulse += impulse;
+        let mut impulse = -self.mass * (cdot + self.bias + self.gamma * self.impulse);
+        // Motor-style limit: clamp the accumulated impulse to ±max_force·dt and apply only the
+        // change. Below the limit (and with none) this is Box2D's arithmetic exactly, so a
+        // limit that is never reached changes no bit.
+        let accumulated = self.impulse + impulse;
+        let max_impulse = self.max_force * data.step.dt;
+        if accumulated > max_impulse {
+            impulse = max_impulse - self.impulse;
+            self.impulse = max_impulse;
+        } else if accumulated < -max_impulse {
+            impulse = -max_impulse - self.impulse;
+            self.impulse = -max_impulse;
+        } else {
+            self.impulse = accumulated;
+        }
 
         let p = impulse * self.u;
         va -= a.inv_mass * p;

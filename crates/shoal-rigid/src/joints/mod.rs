@@ -35,7 +35,9 @@ use crate::handle::BodyHandle;
 use crate::math::Transform;
 use crate::solver_data::{SolverBody, SolverData};
 
-pub use defs::{DistanceJointDef, JointDef, PrismaticJointDef, RevoluteJointDef, WeldJointDef};
+pub use defs::{
+    unlimited_force, DistanceJointDef, JointDef, PrismaticJointDef, RevoluteJointDef, WeldJointDef,
+};
 pub use distance::DistanceJoint;
 pub use prismatic::PrismaticJoint;
 pub use revolute::RevoluteJoint;

@@ -354,3 +354,57 @@ fn hanging_mass_stretches_the_spring_by_g_over_omega_squared() {
         );
     }
 }
+
+/// A force-limited spring far from its rest length (0.5 m stretch at 100 Hz: about 99 kN
+/// unlimited) pulls with exactly its limit: each 1 kg body gains `F dt / m` per step, so after
+/// 100 steps of 10 N both move towards each other at 1 m/s. Tolerance: f32 sums of 100 terms.
+#[test]
+fn a_force_limited_spring_pulls_with_its_limit() {
+    let (mut rig, a, b) = spring_rig(100.0, 1.0);
+    let limit = 10.0;
+    rig.joints[0] = super::Joint::new(
+        &DistanceJointDef {
+            length: 2.0,
+            frequency_hz: 100.0,
+            damping_ratio: 1.0,
+            max_force: limit,
+            ..DistanceJointDef::new(a, b)
+        }
+        .into(),
+    )
+    .unwrap();
+    for _ in 0..100 {
+        rig.step(DT, 8, 3);
+        let impulse = rig.joints[0].as_distance().unwrap().impulse();
+        assert!((impulse + limit * DT).abs() < 1e-9, "impulse {impulse} N s");
+    }
+    let (va, vb) = (rig.body(a).v, rig.body(b).v);
+    assert!(
+        (va.x - 1.0).abs() < 1e-4 && (vb.x + 1.0).abs() < 1e-4,
+        "{va} {vb}"
+    );
+    assert_eq!((va.y, vb.y), (0.0, 0.0));
+}
+
+/// A limit the spring never reaches changes no bit of its motion (the clamp applies only
+/// above the limit), and the unlimited joint is Box2D's.
+#[test]
+fn an_unreached_force_limit_changes_no_bit() {
+    let run = |limit: f32| {
+        let (mut rig, a, b) = spring_rig(4.0, 0.3);
+        rig.joints[0]
+            .as_distance_mut()
+            .unwrap()
+            .set_max_force(limit)
+            .unwrap();
+        let mut trace = Vec::new();
+        for _ in 0..500 {
+            rig.step(DT, 8, 3);
+            trace.push((rig.body(a).c, rig.body(b).c, rig.body(a).v, rig.body(b).v));
+        }
+        trace
+    };
+    // The 4 Hz spring stretched 0.5 m pulls with at most 0.5 kg (2π 4 Hz)² 0.5 m ≈ 158 N.
+    assert_eq!(run(f32::INFINITY), run(200.0));
+    assert_ne!(run(f32::INFINITY), run(100.0));
+}

@@ -70,6 +70,13 @@ fn negative_or_non_finite_distance_parameters_are_named() {
         }),
         "invalid DistanceJointDef.damping_ratio = NaN: must be finite and >= 0"
     );
+    for bad in [0.0, -1.0, f32::NAN] {
+        assert!(message(DistanceJointDef {
+            max_force: bad,
+            ..base.clone()
+        })
+        .starts_with("invalid DistanceJointDef.max_force = "));
+    }
     assert!(message(DistanceJointDef {
         local_anchor_b: Vec2::new(f32::INFINITY, 0.0),
         ..base
