@@ -162,7 +162,7 @@ impl SoftBodyDef {
                     "must be finite and >= 0",
                 ));
             }
-            if !(e.spring.max_force > 0.0) {
+            if e.spring.max_force.is_nan() || e.spring.max_force <= 0.0 {
                 return Err(invalid(
                     "EdgeSpring.max_force",
                     e.spring.max_force,
