@@ -270,5 +270,14 @@ pub fn drag_faces(swimmer: &Swimmer, world: &World) -> Vec<DragFace> {
             }
             faces
         }
+        Swimmer::SoftBody(s) => s
+            .body
+            .faces
+            .iter()
+            .map(|f| DragFace::Span {
+                a: s.body.nodes[f.a],
+                b: s.body.nodes[f.b],
+            })
+            .collect(),
     }
 }

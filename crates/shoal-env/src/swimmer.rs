@@ -5,7 +5,10 @@ use serde::{Deserialize, Serialize};
 use shoal_rigid::{BodyHandle, World};
 use shoal_swimmers::jet::{JetController, JetSwimmer, JetSwimmerDef};
 use shoal_swimmers::triangle::{TriangleSwimmer, TriangleSwimmerDef, BACK_LEFT, BACK_RIGHT, FRONT};
-use shoal_swimmers::{Chemotaxis, Pacemaker, SensorReading, SideDrive, SwimmerResult};
+use shoal_swimmers::{
+    Chemotaxis, Pacemaker, SensorReading, SideDrive, SoftController, SoftSwimmer, SoftSwimmerDef,
+    SwimmerResult,
+};
 
 /// How the triangular swimmer's pacemaker is modulated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -17,7 +20,7 @@ pub enum TriangleControl {
 }
 
 /// What to build and how to drive it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum SwimmerSpec {
     /// The pseudo-soft triangular swimmer.
@@ -39,6 +42,14 @@ pub enum SwimmerSpec {
         /// Stroke and PI joint control (the paper's when omitted).
         #[serde(default)]
         controller: JetController,
+    },
+    /// Any triangulated pseudo-soft body with oscillators, sensor-modulated oscillators or a
+    /// CTRNN.
+    SoftBody {
+        /// Morphology, in the body's own frame.
+        body: SoftSwimmerDef,
+        /// What drives the actuated edges.
+        controller: SoftController,
     },
 }
 
@@ -87,6 +98,8 @@ pub enum Swimmer {
         /// Stroke and PI state.
         controller: JetController,
     },
+    /// Any soft body.
+    SoftBody(SoftSwimmer),
 }
 
 impl Swimmer {
@@ -97,22 +110,25 @@ impl Swimmer {
         center: Vec2,
         heading: f32,
     ) -> SwimmerResult<Swimmer> {
-        Ok(match *spec {
+        Ok(match spec {
             SwimmerSpec::Triangle {
                 body,
                 pacemaker,
                 control,
             } => Swimmer::Triangle {
                 swimmer: body.build(world, center, heading)?,
-                pacemaker,
-                control,
+                pacemaker: *pacemaker,
+                control: *control,
                 last_drive: SideDrive::default(),
                 last_sensors: SensorReading::default(),
             },
             SwimmerSpec::Jet { body, controller } => Swimmer::Jet {
                 swimmer: body.build(world, center, heading)?,
-                controller,
+                controller: *controller,
             },
+            SwimmerSpec::SoftBody { body, controller } => {
+                Swimmer::SoftBody(body.build(controller, world, center, heading)?)
+            }
         })
     }
 
@@ -148,6 +164,7 @@ impl Swimmer {
                 swimmer,
                 controller,
             } => controller.apply(world, swimmer, t, dt),
+            Swimmer::SoftBody(s) => s.control(world, source, t, dt),
         }
     }
 
@@ -164,6 +181,11 @@ impl Swimmer {
                 heading: swimmer.heading(world),
                 front: swimmer.nose(world),
             },
+            Swimmer::SoftBody(s) => Pose {
+                center: s.center(world),
+                heading: s.heading(world),
+                front: s.node(world, s.front),
+            },
         }
     }
 
@@ -177,6 +199,7 @@ impl Swimmer {
                 .chain(&swimmer.vertex_circles)
                 .copied()
                 .collect(),
+            Swimmer::SoftBody(s) => s.body.bodies().collect(),
         }
     }
 
@@ -189,6 +212,23 @@ impl Swimmer {
                 ..
             } => (*last_sensors, *last_drive),
             Swimmer::Jet { .. } => (SensorReading::default(), SideDrive::default()),
+            // The first two sensors and actuated edges (a soft body may have any number).
+            Swimmer::SoftBody(s) => {
+                let at = |v: &[f32], i: usize| v.get(i).copied().unwrap_or(0.0);
+                let d = |i: usize| s.drives.get(i).copied().unwrap_or((0.0, 0.0));
+                (
+                    SensorReading {
+                        left: at(&s.sensors, 0),
+                        right: at(&s.sensors, 1),
+                    },
+                    SideDrive {
+                        amplitude_left: d(0).0,
+                        amplitude_right: d(1).0,
+                        phase_left: d(0).1,
+                        phase_right: d(1).1,
+                    },
+                )
+            }
         }
     }
 
@@ -199,7 +239,7 @@ impl Swimmer {
                 swimmer.node(world, BACK_LEFT),
                 swimmer.node(world, BACK_RIGHT),
             )),
-            Swimmer::Jet { .. } => None,
+            Swimmer::Jet { .. } | Swimmer::SoftBody(_) => None,
         }
     }
 }

@@ -191,6 +191,188 @@ impl SoftBodyDef {
                 "must be negative so the swimmer's parts never collide",
             ));
         }
+        self.validate_geometry()
+    }
+
+    /// The shape checks: every triangle counter-clockwise with a real area, every edge a side of
+    /// one or two triangles and listed once, the structure connected, the exterior boundary one
+    /// simple polygon, nodes apart by at least two radii, and scales that fit their faces (each
+    /// reaches less than the face's length, the pair together more, so they overlap and slide).
+    fn validate_geometry(&self) -> SwimmerResult<()> {
+        let v = &self.vertices;
+        if self.triangles.is_empty() {
+            return Err(invalid(
+                "SoftBodyDef.triangles",
+                0,
+                "needs at least one triangle",
+            ));
+        }
+        let extent = v
+            .iter()
+            .fold(0.0f32, |m, p| m.max(p.abs().max_element()))
+            .max(1e-3);
+        for (i, t) in self.triangles.iter().enumerate() {
+            let (a, b, c) = (v[t[0]], v[t[1]], v[t[2]]);
+            let twice_area = (b - a).perp_dot(c - a);
+            // Relative to the body's size: below this the triangle is a sliver no spring holds.
+            let min_area = 1e-6 * extent * extent;
+            if twice_area.abs() <= min_area {
+                return Err(invalid(
+                    "SoftBodyDef.triangles",
+                    i,
+                    "is degenerate (no area)",
+                ));
+            }
+            if twice_area < 0.0 {
+                return Err(invalid(
+                    "SoftBodyDef.triangles",
+                    i,
+                    "is inverted (vertices must run counter-clockwise)",
+                ));
+            }
+        }
+        for (i, e) in self.edges.iter().enumerate() {
+            if self.edges[..i]
+                .iter()
+                .any(|f| (f.a, f.b) == (e.a, e.b) || (f.a, f.b) == (e.b, e.a))
+            {
+                return Err(invalid("SoftBodyDef.edges", i, "repeats an earlier edge"));
+            }
+            let owners = self.owners(e.a, e.b);
+            if owners == 0 {
+                return Err(invalid(
+                    "SoftBodyDef.edges",
+                    i,
+                    "is not a side of any triangle",
+                ));
+            }
+            if owners > 2 {
+                return Err(invalid(
+                    "SoftBodyDef.edges",
+                    i,
+                    "is a side of more than two triangles",
+                ));
+            }
+        }
+        // Connected: a flood fill over the edges reaches every vertex.
+        let n = v.len();
+        let mut seen = vec![false; n];
+        let mut stack = vec![0usize];
+        seen[0] = true;
+        while let Some(k) = stack.pop() {
+            for e in &self.edges {
+                for (x, y) in [(e.a, e.b), (e.b, e.a)] {
+                    if x == k && !seen[y] {
+                        seen[y] = true;
+                        stack.push(y);
+                    }
+                }
+            }
+        }
+        if let Some(lost) = seen.iter().position(|s| !s) {
+            return Err(invalid(
+                "SoftBodyDef.vertices",
+                lost,
+                "is not connected to vertex 0 by edges",
+            ));
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                if v[i].distance(v[j]) < 2.0 * self.node_radius {
+                    return Err(invalid(
+                        "SoftBodyDef.vertices",
+                        (i, j),
+                        "are closer than two node radii",
+                    ));
+                }
+            }
+        }
+        self.validate_boundary()?;
+        let reach = self.scale.length - self.scale.overhang;
+        for (ei, _) in self.exterior_edges() {
+            let e = self.edges[ei];
+            let len = v[e.a].distance(v[e.b]);
+            if !(reach < len && 2.0 * reach > len) {
+                return Err(invalid(
+                    "SoftBodyDef.edges",
+                    (ei, len),
+                    "exterior edge does not fit its scales: need length - overhang < edge length < 2 (length - overhang)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn owners(&self, a: usize, b: usize) -> usize {
+        self.triangles
+            .iter()
+            .filter(|t| t.contains(&a) && t.contains(&b))
+            .count()
+    }
+
+    /// The exterior edges must form one closed loop through distinct vertices whose sides do not
+    /// cross.
+    fn validate_boundary(&self) -> SwimmerResult<()> {
+        let ext: Vec<(usize, usize)> = self
+            .exterior_edges()
+            .iter()
+            .map(|&(i, _)| (self.edges[i].a, self.edges[i].b))
+            .collect();
+        let mut degree = vec![0usize; self.vertices.len()];
+        for &(a, b) in &ext {
+            degree[a] += 1;
+            degree[b] += 1;
+        }
+        if let Some(k) = degree.iter().position(|&d| d != 0 && d != 2) {
+            return Err(invalid(
+                "SoftBodyDef.vertices",
+                k,
+                "is pinched: the exterior boundary passes through it more than once",
+            ));
+        }
+        // Walk the loop from the first exterior edge; it must use every exterior edge.
+        let (start, mut at) = ext[0];
+        let mut prev = start;
+        let mut walked = 1;
+        while at != start {
+            let next = ext
+                .iter()
+                .find_map(|&(a, b)| {
+                    if a == at && b != prev {
+                        Some(b)
+                    } else if b == at && a != prev {
+                        Some(a)
+                    } else {
+                        None
+                    }
+                })
+                .expect("every boundary vertex has degree 2");
+            prev = at;
+            at = next;
+            walked += 1;
+        }
+        if walked != ext.len() {
+            return Err(invalid(
+                "SoftBodyDef.edges",
+                ext.len(),
+                "exterior edges form more than one loop (the body has a hole or is in pieces)",
+            ));
+        }
+        let p = &self.vertices;
+        for (i, &(a, b)) in ext.iter().enumerate() {
+            for &(c, d) in &ext[i + 1..] {
+                if a == c || a == d || b == c || b == d {
+                    continue;
+                }
+                if segments_cross(p[a], p[b], p[c], p[d]) {
+                    return Err(invalid(
+                        "SoftBodyDef.edges",
+                        ((a, b), (c, d)),
+                        "exterior edges cross: the boundary is not a simple polygon",
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -336,6 +518,19 @@ fn fixture(shape: Shape, density: f32, filter: Filter) -> FixtureDef {
         density,
         filter,
         ..FixtureDef::new(shape)
+    }
+}
+
+/// Whether segments `ab` and `cd` (sharing no endpoint) intersect, touching included.
+fn segments_cross(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
+    let side = |p: Vec2, q: Vec2, r: Vec2| (q - p).perp_dot(r - p);
+    let (d1, d2) = (side(a, b, c), side(a, b, d));
+    let (d3, d4) = (side(c, d, a), side(c, d, b));
+    d1 * d2 <= 0.0 && d3 * d4 <= 0.0 && {
+        // Collinear segments: cross only if their boxes overlap.
+        let (lo1, hi1) = (a.min(b), a.max(b));
+        let (lo2, hi2) = (c.min(d), c.max(d));
+        lo1.x <= hi2.x && lo2.x <= hi1.x && lo1.y <= hi2.y && lo2.y <= hi1.y
     }
 }
 

@@ -254,6 +254,12 @@ impl Scenario {
                 }
                 (pacemaker.shape, "swimmer.pacemaker")
             }
+            SwimmerSpec::SoftBody { body, controller } => {
+                return body
+                    .validate(controller)
+                    .and_then(|()| controller.check_step(self.step.dt))
+                    .map_err(|e| relocate_soft_body(EnvError::from(e)));
+            }
             SwimmerSpec::Jet { controller: c, .. } => {
                 finite_positive(
                     "swimmer.controller.amplitude_fraction",
@@ -468,6 +474,23 @@ fn finite_non_negative(field: &str, v: f64) -> ScenarioResult<()> {
     } else {
         Err(invalid(field, v, "must be finite and >= 0"))
     }
+}
+
+/// Renames a soft body's or its controller's error fields to their paths in the scenario.
+fn relocate_soft_body(e: EnvError) -> ScenarioError {
+    let mut e = ScenarioError::Env(e);
+    for (type_name, prefix) in [
+        ("SoftSwimmerDef", "swimmer.body"),
+        ("SoftBodyDef", "swimmer.body"),
+        ("ScaleDef", "swimmer.body.scale"),
+        ("EdgeSpring", "swimmer.body.edges"),
+        ("Oscillators", "swimmer.controller"),
+        ("Modulated", "swimmer.controller"),
+        ("Ctrnn", "swimmer.controller"),
+    ] {
+        e = relocate_invalid(e, type_name, prefix);
+    }
+    e
 }
 
 /// Renames an engine error's `TypeName.field` to its path in the scenario, `prefix.field`.
