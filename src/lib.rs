@@ -3,11 +3,13 @@
 pub mod runner;
 
 pub use shoal_env as env;
+pub use shoal_evolve as evolve;
 pub use shoal_particles as particles;
 pub use shoal_render as render;
 pub use shoal_rigid as rigid;
 pub use shoal_swimmers as swimmers;
 
+pub mod evolution;
 pub mod experiments;
 pub mod frames;
 mod progress;

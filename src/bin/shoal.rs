@@ -3,6 +3,8 @@
 //! `shoal run SCENARIO.ron [--out DIR] [--runs N] [--seed S] [--duration SECONDS] [--threads T]`
 //! `shoal render SCENARIO.ron --out DIR [--run I] [--every N] [--from T] [--to T] [--mp4]`
 //! `shoal validate FILE...`
+//! `shoal evaluate GENOMES.jsonl --spec SPEC.ron --out RESULTS.jsonl [--threads T]`
+//! `shoal evolve RUN.ron --out DIR [--threads T]`
 
 use clap::{Parser, Subcommand};
 use shoal::env::Scenario;
@@ -78,6 +80,41 @@ enum Command {
         #[arg(long)]
         mp4: bool,
     },
+    /// Score genomes (one JSON array or object per line) under an evaluation spec; one JSON
+    /// line per genome to --out; an interrupted command resumes where it stopped.
+    Evaluate {
+        /// The genomes (JSON lines).
+        genomes: PathBuf,
+        /// The evaluation spec (RON).
+        #[arg(long)]
+        spec: PathBuf,
+        /// The results (JSON lines, appended).
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads (one genome per task; results do not depend on it) [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Genomes per written chunk.
+        #[arg(long, default_value_t = 64)]
+        chunk: usize,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Run an evolution run file; a killed run resumes from its last generation.
+    Evolve {
+        /// The run file (RON).
+        run: PathBuf,
+        /// Output folder (checkpoint.json, generations.csv, best.ron).
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads [default: all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Check scenario files without running them.
     Validate {
         /// Scenario files (RON).
@@ -87,8 +124,46 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    let cores = || std::thread::available_parallelism().map_or(1, |n| n.get());
     match Cli::parse().command {
         Command::Validate { files } => validate(&files),
+        Command::Evaluate {
+            genomes,
+            spec,
+            out,
+            threads,
+            chunk,
+            quiet,
+        } => report(
+            shoal::evolution::evaluate_file(
+                &genomes,
+                &spec,
+                &out,
+                threads.unwrap_or_else(cores),
+                chunk,
+                !quiet,
+            )
+            .map(|n| eprintln!("{n} genomes evaluated -> {}", out.display())),
+        ),
+        Command::Evolve {
+            run,
+            out,
+            threads,
+            quiet,
+        } => report(
+            shoal::evolution::evolve_file(&run, &out, threads.unwrap_or_else(cores), !quiet).map(
+                |c| {
+                    if let Some((_, e)) = &c.best {
+                        eprintln!(
+                            "{} generations; best fitness {} -> {}",
+                            c.generation,
+                            e.fitness,
+                            out.join("best.ron").display()
+                        );
+                    }
+                },
+            ),
+        ),
         Command::Render {
             scenario,
             out,
@@ -186,6 +261,16 @@ fn main() -> ExitCode {
                     ExitCode::FAILURE
                 }
             }
+        }
+    }
+}
+
+fn report(result: Result<(), Box<dyn std::error::Error>>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
         }
     }
 }

@@ -1,0 +1,332 @@
+//! Batch evaluation: a pure function of (genomes, spec, seeds), parallel over genomes.
+//!
+//! Each genome is decoded, checked as a scenario would be, and run from every start on one
+//! rayon task. Results depend only on (genome, spec, seed): not on the thread count nor on the
+//! genome's place in the batch (the fluid's own step is bit-identical for any thread count).
+
+use crate::encoding::Encoding;
+use crate::error::{invalid, EvolveResult};
+use crate::fitness::{Fitness, Measures, FAILED_FITNESS, FLOOR_FITNESS};
+use glam::Vec2;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use shoal_env::{
+    EnvironmentDef, ParticleCloudDef, Scenario, Simulation, Starts, Start, StepSettings,
+    Swimmer, SwimmerSpec,
+};
+use shoal_rigid::{BodyHandle, JointHandle};
+use std::time::Instant;
+
+fn default_environment() -> EnvironmentDef {
+    EnvironmentDef::Cloud(ParticleCloudDef::default())
+}
+fn default_starts() -> Starts {
+    Starts::List(vec![Start {
+        center: Vec2::ZERO,
+        heading: 0.0,
+    }])
+}
+fn default_duration() -> f64 {
+    10.0
+}
+
+/// How genomes are scored: the encoding, the world, the starts, the duration and the fitness.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvaluationSpec {
+    /// How a genome becomes a swimmer.
+    pub encoding: Encoding,
+    /// The water (the particle cloud, the paper's reduced environment, by default).
+    #[serde(default = "default_environment")]
+    pub environment: EnvironmentDef,
+    /// Gradient source, m.
+    #[serde(default)]
+    pub source: Vec2,
+    /// Starts, one run each per genome (random starts are drawn from the evaluation seed).
+    #[serde(default = "default_starts")]
+    pub starts: Starts,
+    /// Simulated time of each run, s (the pacemaker's unactuated warm-up included).
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Time step and iterations.
+    #[serde(default)]
+    pub step: StepSettings,
+    /// What is maximised.
+    #[serde(default)]
+    pub fitness: Fitness,
+    /// Seed of the random starts (and the default of every genome's seed).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// How an evaluation ended.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Status {
+    /// Every start ran to the end.
+    Ok,
+    /// The genome was invalid, or a run failed (unstable, or any other error); the fitness is
+    /// [`FAILED_FITNESS`].
+    Failed {
+        /// Why.
+        reason: String,
+    },
+}
+
+/// The result of one genome.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Mean fitness over the starts (higher is better), or [`FAILED_FITNESS`].
+    pub fitness: f64,
+    /// Standard deviation of the per-start fitness (0 for one start).
+    pub fitness_std: f64,
+    /// Fitness of each start.
+    pub per_start: Vec<f64>,
+    /// Measures of each start.
+    pub measures: Vec<Measures>,
+    /// How it ended.
+    pub status: Status,
+    /// Seed used for the random starts.
+    pub seed: u64,
+    /// Wall-clock time, s (the only field that varies between identical evaluations).
+    pub wall_s: f64,
+}
+
+impl Evaluation {
+    fn failed(reason: String, seed: u64, wall_s: f64) -> Evaluation {
+        Evaluation {
+            fitness: FAILED_FITNESS,
+            fitness_std: 0.0,
+            per_start: vec![],
+            measures: vec![],
+            status: Status::Failed { reason },
+            seed,
+            wall_s,
+        }
+    }
+
+    /// Whether the evaluation failed.
+    pub fn is_failed(&self) -> bool {
+        matches!(self.status, Status::Failed { .. })
+    }
+}
+
+impl EvaluationSpec {
+    /// Reads an evaluation spec from RON text; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> EvolveResult<EvaluationSpec> {
+        let spec: EvaluationSpec =
+            crate::run::ron_options()
+                .from_str(text)
+                .map_err(|e| crate::error::EvolveError::Parse {
+                    path: origin.to_string(),
+                    message: e.to_string(),
+                })?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Checks the encoding, the fitness and everything a scenario checks (environment, starts,
+    /// duration, step), with a placeholder swimmer.
+    pub fn validate(&self) -> EvolveResult<()> {
+        self.encoding.validate()?;
+        self.fitness.validate()?;
+        if let Encoding::Ctrnn(c) = &self.encoding {
+            if (c.tau.0 as f64) < 10.0 * self.step.dt as f64 {
+                return Err(invalid(
+                    "encoding.tau",
+                    c.tau,
+                    "lower bound must be at least 10 time steps (forward Euler)",
+                ));
+            }
+        }
+        let mut scenario = self.scenario(SwimmerSpec::chemotaxis(shoal_swimmers::Chemotaxis::SwimmerA), self.seed);
+        scenario.description = "evaluation spec check".into();
+        scenario.validate()?;
+        Ok(())
+    }
+
+    /// The scenario of `swimmer` under this spec, with random starts drawn from `seed`: the
+    /// runs an evaluation makes, runnable with `shoal run`.
+    pub fn scenario(&self, swimmer: SwimmerSpec, seed: u64) -> Scenario {
+        Scenario {
+            description: "an evaluated genome".into(),
+            environment: self.environment.clone(),
+            swimmer,
+            source: self.source,
+            starts: self.starts.clone(),
+            duration: self.duration,
+            step: self.step,
+            record_interval: 0.05,
+            seed,
+        }
+    }
+}
+
+/// Evaluates every genome with the spec's seed (the same starts for all: common random numbers,
+/// which makes the ranking within a generation fairer).
+pub fn evaluate_batch(genomes: &[Vec<f64>], spec: &EvaluationSpec) -> Vec<Evaluation> {
+    let seeds = vec![spec.seed; genomes.len()];
+    evaluate_batch_seeded(genomes, &seeds, spec)
+}
+
+/// Evaluates genome `i` with seed `seeds[i]`, in parallel on the current rayon pool (one genome
+/// per task). A missing seed (shorter `seeds`) is the spec's seed.
+pub fn evaluate_batch_seeded(
+    genomes: &[Vec<f64>],
+    seeds: &[u64],
+    spec: &EvaluationSpec,
+) -> Vec<Evaluation> {
+    genomes
+        .par_iter()
+        .enumerate()
+        .with_max_len(1)
+        .map(|(i, g)| evaluate(g, seeds.get(i).copied().unwrap_or(spec.seed), spec))
+        .collect()
+}
+
+/// Evaluates one genome with seed `seed`. Never panics on a bad genome: it fails.
+pub fn evaluate(genome: &[f64], seed: u64, spec: &EvaluationSpec) -> Evaluation {
+    let clock = Instant::now();
+    finish(evaluate_inner(genome, seed, spec), seed, spec, clock)
+}
+
+fn finish(
+    result: EvolveResult<Vec<Measures>>,
+    seed: u64,
+    spec: &EvaluationSpec,
+    clock: Instant,
+) -> Evaluation {
+    match result {
+        Ok(measures) => {
+            let per_start: Vec<f64> = measures
+                .iter()
+                .map(|m| spec.fitness.value(m))
+                .map(|f| if f.is_nan() { FLOOR_FITNESS } else { f.max(FLOOR_FITNESS) })
+                .collect();
+            let n = per_start.len() as f64;
+            let mean = per_start.iter().sum::<f64>() / n;
+            let var = per_start.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n;
+            Evaluation {
+                fitness: mean,
+                fitness_std: var.sqrt(),
+                per_start,
+                measures,
+                status: crate::evaluate::Status::Ok,
+                seed,
+                wall_s: clock.elapsed().as_secs_f64(),
+            }
+        }
+        Err(e) => Evaluation::failed(e.to_string(), seed, clock.elapsed().as_secs_f64()),
+    }
+}
+
+/// Evaluates a swimmer given directly (a hand-designed one, to compare with evolved genomes)
+/// exactly as a genome decoding to it would be.
+pub fn evaluate_swimmer(swimmer: &SwimmerSpec, seed: u64, spec: &EvaluationSpec) -> Evaluation {
+    let clock = Instant::now();
+    finish(run_swimmer(swimmer.clone(), seed, spec), seed, spec, clock)
+}
+
+fn evaluate_inner(genome: &[f64], seed: u64, spec: &EvaluationSpec) -> EvolveResult<Vec<Measures>> {
+    run_swimmer(spec.encoding.decode(genome)?, seed, spec)
+}
+
+fn run_swimmer(swimmer: SwimmerSpec, seed: u64, spec: &EvaluationSpec) -> EvolveResult<Vec<Measures>> {
+    let scenario = spec.scenario(swimmer, seed);
+    scenario.validate()?;
+    let steps = scenario.steps();
+    let needs_work = spec.fitness.needs_work();
+    let mut out = Vec::with_capacity(scenario.run_count());
+    for i in 0..scenario.run_count() {
+        let mut sim = scenario.simulation(i)?;
+        out.push(run_one(&mut sim, steps, needs_work)?);
+    }
+    Ok(out)
+}
+
+/// The actuated springs of a swimmer with their two nodes.
+fn actuated_springs(swimmer: &Swimmer) -> Vec<(JointHandle, BodyHandle, BodyHandle)> {
+    match swimmer {
+        Swimmer::SoftBody(s) => s
+            .actuated
+            .iter()
+            .map(|&e| {
+                let edge = s.def.edges[e];
+                (s.body.springs[e], s.body.nodes[edge.a], s.body.nodes[edge.b])
+            })
+            .collect(),
+        Swimmer::Triangle { swimmer, .. } => [0, 1]
+            .map(|e| {
+                let edge = swimmer.def.edges[e];
+                (
+                    swimmer.body.springs[e],
+                    swimmer.body.nodes[edge.a],
+                    swimmer.body.nodes[edge.b],
+                )
+            })
+            .to_vec(),
+        Swimmer::Jet { .. } => vec![],
+    }
+}
+
+/// Runs `steps` steps measuring the pose every step and, when asked, the actuator work:
+/// per step and actuated spring, `max(0, F_b · (Δx_b − Δx_a))`, with `F_b` the joint's
+/// reaction force on node `b` over the step and `Δx` the nodes' displacements over it.
+fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<Measures> {
+    let start = sim.pose();
+    let source = sim.source;
+    let dt = sim.settings.dt;
+    let springs = if needs_work {
+        actuated_springs(&sim.swimmer)
+    } else {
+        vec![]
+    };
+    let mass: f64 = sim
+        .swimmer
+        .bodies()
+        .iter()
+        .map(|&b| sim.world.body(b).mass() as f64)
+        .sum();
+    let mut last: Vec<(Vec2, Vec2)> = springs
+        .iter()
+        .map(|&(_, a, b)| (sim.world.body(a).position(), sim.world.body(b).position()))
+        .collect();
+    let mut work = 0.0f64;
+    let mut distance_sum = 0.0f64;
+    let mut run = |sim: &mut Simulation| -> EvolveResult<()> {
+        for _ in 0..steps {
+            sim.step()?;
+            distance_sum += sim.pose().center.distance(source) as f64;
+            for (k, &(j, a, b)) in springs.iter().enumerate() {
+                let (pa, pb) = (sim.world.body(a).position(), sim.world.body(b).position());
+                let f = sim.world.joint(j).reaction_force(1.0 / dt);
+                let dw = f.dot((pb - last[k].1) - (pa - last[k].0)) as f64;
+                work += dw.max(0.0);
+                last[k] = (pa, pb);
+            }
+        }
+        Ok(())
+    };
+    // The whole run on one worker of the current pool (entered once, not once per step).
+    if rayon::current_thread_index().is_some() {
+        run(sim)?;
+    } else {
+        rayon::scope(|_| run(sim))?;
+    }
+    let end = sim.pose();
+    let d = end.center - start.center;
+    let heading = Vec2::new(start.heading.cos(), start.heading.sin());
+    let simulated = steps as f64 * dt as f64;
+    Ok(Measures {
+        start: start.center,
+        end: end.center,
+        start_heading: start.heading,
+        displacement: d.length() as f64,
+        forward: d.dot(heading) as f64,
+        speed: d.length() as f64 / simulated,
+        mean_source_distance: distance_sum / steps.max(1) as f64,
+        final_source_distance: end.center.distance(source) as f64,
+        actuator_work: work,
+        mass,
+        simulated_s: simulated,
+    })
+}

@@ -1,0 +1,64 @@
+//! Co-evolution of a body (its vertices placed in a box and triangulated, each edge's actuation
+//! and spring) and its oscillators (frequency, an amplitude and a phase per actuated edge) for
+//! forward swimming in the particle cloud, with CMA-ES. Genomes whose bodies are invalid score
+//! as failed (see `docs/evolution.md`).
+//!
+//! `cargo run --release --example evolve_body -- --generations 30 --population 12 --duration 5 --seed 1 --out out/evolve_body --vertices 5`
+
+#[path = "evolve/common.rs"]
+mod common;
+
+use shoal::env::{EnvironmentDef, ParticleCloudDef, Start, Starts};
+use shoal::evolve::{
+    BodyEncoding, BodyOscillatorEncoding, Encoding, EvaluationSpec, Fitness, Optimiser, RunDef,
+};
+
+fn main() {
+    let args = common::Args::parse("evolve_body", 30, 12, 5.0);
+    let vertices: usize = args.get("vertices", 5);
+    if !(4..=12).contains(&vertices) {
+        eprintln!("--vertices must be 4 to 12");
+        std::process::exit(2);
+    }
+    let encoding = Encoding::BodyAndOscillators(BodyOscillatorEncoding {
+        body: BodyEncoding {
+            vertices,
+            ..BodyEncoding::default()
+        },
+        ..BodyOscillatorEncoding::default()
+    });
+    let def = RunDef {
+        evaluation: EvaluationSpec {
+            encoding,
+            environment: EnvironmentDef::Cloud(ParticleCloudDef::default()),
+            source: glam::Vec2::ZERO,
+            starts: Starts::List(vec![Start {
+                center: glam::Vec2::ZERO,
+                heading: 0.0,
+            }]),
+            duration: args.duration,
+            step: Default::default(),
+            fitness: Fitness::Distance { direction: None },
+            seed: args.seed,
+        },
+        optimiser: Optimiser::CmaEs {
+            sigma: 0.2,
+            population: Some(args.population),
+        },
+        generations: args.generations,
+        seed: args.seed,
+        initial: None,
+        resample_starts: false,
+    };
+    let state = common::run(&def, &args);
+    let best = common::best_swimmer(&state);
+    if let shoal::env::SwimmerSpec::SoftBody { body, .. } = &best {
+        println!(
+            "best body: {} vertices, {} triangles, {} of {} edges actuated",
+            body.vertices.len(),
+            body.triangles.len(),
+            body.actuated_count(),
+            body.edges.len()
+        );
+    }
+}

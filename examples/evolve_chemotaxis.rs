@@ -1,0 +1,63 @@
+//! A CTRNN controller for the paper's triangle (4 neurons; inputs: the two back-node sensors and
+//! a 14.32 Hz clock) evolved with CMA-ES to approach the gradient source from random starts in
+//! the particle cloud (fitness: minus the mean distance to the source), compared with the
+//! paper's Swimmer B on the same starts.
+//!
+//! `cargo run --release --example evolve_chemotaxis -- --generations 30 --population 10 --duration 20 --seed 1 --out out/evolve_chemotaxis --starts 4`
+
+#[path = "evolve/common.rs"]
+mod common;
+
+use shoal::env::{EnvironmentDef, ParticleCloudDef, Starts, SwimmerSpec};
+use shoal::evolve::fitness::SourceDistance;
+use shoal::evolve::{CtrnnEncoding, Encoding, EvaluationSpec, Fitness, Optimiser, RunDef};
+use shoal::swimmers::triangle::TriangleSwimmerDef;
+use shoal::swimmers::{Chemotaxis, Modulated, SoftController, SoftSwimmerDef};
+
+fn main() {
+    let args = common::Args::parse("evolve_chemotaxis", 30, 10, 20.0);
+    let starts: usize = args.get("starts", 4);
+    let evaluation = EvaluationSpec {
+        encoding: Encoding::Ctrnn(CtrnnEncoding::default()),
+        environment: EnvironmentDef::Cloud(ParticleCloudDef::default()),
+        source: glam::Vec2::ZERO,
+        // The paper's set-up: starts uniform in a 16 m square around the source, any heading.
+        starts: Starts::Random {
+            count: starts.max(1),
+            side: 16.0,
+            offset: glam::Vec2::ZERO,
+            heading: None,
+        },
+        duration: args.duration,
+        step: Default::default(),
+        fitness: Fitness::Chemotaxis(SourceDistance::Mean),
+        seed: args.seed,
+    };
+    let def = RunDef {
+        evaluation: evaluation.clone(),
+        optimiser: Optimiser::CmaEs {
+            sigma: 0.25,
+            population: Some(args.population),
+        },
+        generations: args.generations,
+        seed: args.seed,
+        initial: None,
+        resample_starts: false,
+    };
+    let state = common::run(&def, &args);
+    let best = common::best_swimmer(&state);
+    let b = SwimmerSpec::SoftBody {
+        body: SoftSwimmerDef::triangle(&TriangleSwimmerDef::default(), 2.0),
+        controller: SoftController::Modulated(Modulated::swimmer(Chemotaxis::SwimmerB)),
+    };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build().unwrap();
+    let (e, s) = pool.install(|| rayon::join(|| common::score(&best, &evaluation), || common::score(&b, &evaluation)));
+    println!("on the same {} starts, {} s each:", starts, args.duration);
+    println!("{:<12} {:>22} {:>22}", "controller", "mean distance (m)", "final distance (m)");
+    for (name, ev) in [("CTRNN", &e), ("Swimmer B", &s)] {
+        let n = ev.measures.len().max(1) as f64;
+        let mean: f64 = ev.measures.iter().map(|m| m.mean_source_distance).sum::<f64>() / n;
+        let fin: f64 = ev.measures.iter().map(|m| m.final_source_distance).sum::<f64>() / n;
+        println!("{name:<12} {mean:>22.3} {fin:>22.3}");
+    }
+}
