@@ -144,10 +144,9 @@ fn a_killed_run_resumes_and_ends_identical() {
     // the full run's.
     let mut stopped = short.start();
     stopped.run = run.clone();
+    std::fs::create_dir_all(&killed).unwrap();
     while stopped.generation < 2 {
         stopped.step();
-        stopped.save(&killed).ok();
-        std::fs::create_dir_all(&killed).unwrap();
         stopped.save(&killed).unwrap();
     }
     std::fs::write(killed.join("checkpoint.tmp"), b"{\"half").unwrap();
