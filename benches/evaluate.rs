@@ -37,8 +37,14 @@ fn bench(c: &mut Criterion) {
     let mut other = center.clone();
     other[2] = 0.3;
     let genomes = vec![center, other];
-    let swimmers: Vec<_> = genomes.iter().map(|g| spec.encoding.decode(g).unwrap()).collect();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let swimmers: Vec<_> = genomes
+        .iter()
+        .map(|g| spec.encoding.decode(g).unwrap())
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
     let mut g = c.benchmark_group("evaluate");
     g.sample_size(10).measurement_time(Duration::from_secs(60));
     g.bench_function(format!("evaluate_batch_2x{seconds}s"), |b| {

@@ -50,14 +50,35 @@ fn main() {
         body: SoftSwimmerDef::triangle(&TriangleSwimmerDef::default(), 2.0),
         controller: SoftController::Modulated(Modulated::swimmer(Chemotaxis::SwimmerB)),
     };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build().unwrap();
-    let (e, s) = pool.install(|| rayon::join(|| common::score(&best, &evaluation), || common::score(&b, &evaluation)));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build()
+        .unwrap();
+    let (e, s) = pool.install(|| {
+        rayon::join(
+            || common::score(&best, &evaluation),
+            || common::score(&b, &evaluation),
+        )
+    });
     println!("on the same {} starts, {} s each:", starts, args.duration);
-    println!("{:<12} {:>22} {:>22}", "controller", "mean distance (m)", "final distance (m)");
+    println!(
+        "{:<12} {:>22} {:>22}",
+        "controller", "mean distance (m)", "final distance (m)"
+    );
     for (name, ev) in [("CTRNN", &e), ("Swimmer B", &s)] {
         let n = ev.measures.len().max(1) as f64;
-        let mean: f64 = ev.measures.iter().map(|m| m.mean_source_distance).sum::<f64>() / n;
-        let fin: f64 = ev.measures.iter().map(|m| m.final_source_distance).sum::<f64>() / n;
+        let mean: f64 = ev
+            .measures
+            .iter()
+            .map(|m| m.mean_source_distance)
+            .sum::<f64>()
+            / n;
+        let fin: f64 = ev
+            .measures
+            .iter()
+            .map(|m| m.final_source_distance)
+            .sum::<f64>()
+            / n;
         println!("{name:<12} {mean:>22.3} {fin:>22.3}");
     }
 }

@@ -64,14 +64,20 @@ fn main() {
         center: glam::Vec2::new(-5.0, 0.0),
         heading: 0.0,
     }]);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build()
+        .unwrap();
     let rows = pool.install(|| {
         [("evolved", &best), ("paper synchronous", &paper)].map(|(name, s)| {
             let (c, t) = rayon::join(|| common::score(s, &evaluation), || common::score(s, &tank));
             (name, c, t)
         })
     });
-    println!("speed over {} s (m/s), net displacement / duration:", args.duration);
+    println!(
+        "speed over {} s (m/s), net displacement / duration:",
+        args.duration
+    );
     println!("{:<20} {:>12} {:>12}", "gait", "cloud", "20 m tank");
     for (name, c, t) in &rows {
         println!("{name:<20} {:>12.4} {:>12.4}", c.fitness, t.fitness);

@@ -1,7 +1,9 @@
 //! The `shoal evaluate` and `shoal evolve` commands: batch evaluation of a JSON-lines file of
 //! genomes for any external driver, and evolution runs from a RON file with a progress bar.
 
-use crate::evolve::{evaluate_batch_seeded, evolve, Checkpoint, Evaluation, EvaluationSpec, RunDef};
+use crate::evolve::{
+    evaluate_batch_seeded, evolve, Checkpoint, Evaluation, EvaluationSpec, RunDef,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, Write};
@@ -81,13 +83,17 @@ pub fn evaluate_file(
     }
     std::fs::write(out, &kept)?;
     let mut file = std::fs::OpenOptions::new().append(true).open(out)?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
     let bar = if progress {
         ProgressBar::new(lines.len() as u64)
     } else {
         ProgressBar::hidden()
     };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} genomes, eta {eta}")?);
+    bar.set_style(ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} genomes, eta {eta}",
+    )?);
     bar.set_position(done as u64);
     for batch in lines[done.min(lines.len())..].chunks(chunk.max(1)) {
         let (genes, seeds): (Vec<Vec<f64>>, Vec<u64>) = batch
@@ -120,14 +126,26 @@ pub fn evaluate_file(
 }
 
 /// Runs (or resumes) the evolution run in `run` into `out`, with a progress bar.
-pub fn evolve_file(run: &Path, out: &Path, threads: usize, progress: bool) -> Result<Checkpoint, Error> {
+pub fn evolve_file(
+    run: &Path,
+    out: &Path,
+    threads: usize,
+    progress: bool,
+) -> Result<Checkpoint, Error> {
     let def = RunDef::load(run)?;
     evolve_run(&def, out, threads, progress)
 }
 
 /// Runs (or resumes) `def` into `out` on `threads` threads, with a progress bar.
-pub fn evolve_run(def: &RunDef, out: &Path, threads: usize, progress: bool) -> Result<Checkpoint, Error> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+pub fn evolve_run(
+    def: &RunDef,
+    out: &Path,
+    threads: usize,
+    progress: bool,
+) -> Result<Checkpoint, Error> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
     let bar = if progress {
         ProgressBar::new(def.generations)
     } else {

@@ -1,8 +1,8 @@
 //! What the `evolve_*` examples share: their command line, running the evolution, and the
 //! comparison of a swimmer with the best genome on the same starts.
 
-use shoal::evolve::{evaluate_swimmer, Checkpoint, Evaluation, EvaluationSpec, RunDef};
 use shoal::env::SwimmerSpec;
+use shoal::evolve::{evaluate_swimmer, Checkpoint, Evaluation, EvaluationSpec, RunDef};
 use std::path::PathBuf;
 
 /// `--generations N --population P --duration SECONDS --seed S --out DIR [--threads T]`.
@@ -55,7 +55,10 @@ impl Args {
             i += 2;
         }
         if a.population < 2 || a.generations == 0 || !(a.duration > 0.7) {
-            fail("need --population >= 2, --generations >= 1 and --duration > 0.7 (the warm-up)".into());
+            fail(
+                "need --population >= 2, --generations >= 1 and --duration > 0.7 (the warm-up)"
+                    .into(),
+            );
         }
         a
     }
@@ -75,10 +78,11 @@ impl Args {
 pub fn run(def: &RunDef, args: &Args) -> Checkpoint {
     std::fs::create_dir_all(&args.out).expect("output folder");
     std::fs::write(args.out.join("run.ron"), def.to_ron()).expect("run.ron");
-    let state = shoal::evolution::evolve_run(def, &args.out, args.threads, true).unwrap_or_else(|e| {
-        eprintln!("error: {e}");
-        std::process::exit(1)
-    });
+    let state =
+        shoal::evolution::evolve_run(def, &args.out, args.threads, true).unwrap_or_else(|e| {
+            eprintln!("error: {e}");
+            std::process::exit(1)
+        });
     if let Some(r) = state.rows.last() {
         println!(
             "{} generations, {} evaluations: last generation best {:.4}, mean {:.4}",
@@ -96,7 +100,12 @@ pub fn run(def: &RunDef, args: &Args) -> Checkpoint {
 /// The best genome's swimmer.
 pub fn best_swimmer(state: &Checkpoint) -> SwimmerSpec {
     let (genome, _) = state.best.as_ref().expect("at least one generation ran");
-    state.run.evaluation.encoding.decode(genome).expect("the best genome decodes")
+    state
+        .run
+        .evaluation
+        .encoding
+        .decode(genome)
+        .expect("the best genome decodes")
 }
 
 /// Evaluates `swimmer` under `spec` with the spec's seed on `threads` threads.

@@ -88,7 +88,11 @@ impl BodyEncoding {
     /// Checks the encoding's own fields.
     pub fn validate(&self) -> EvolveResult<()> {
         if !(3..=16).contains(&self.vertices) {
-            return Err(invalid("encoding.body.vertices", self.vertices, "must be in 3..=16"));
+            return Err(invalid(
+                "encoding.body.vertices",
+                self.vertices,
+                "must be in 3..=16",
+            ));
         }
         if !(self.half_extent.is_finite() && self.half_extent.min_element() > 0.0) {
             return Err(invalid(
@@ -98,7 +102,11 @@ impl BodyEncoding {
             ));
         }
         if !(self.spring_hz.0 > 0.0) {
-            return Err(invalid("encoding.body.spring_hz", self.spring_hz, "must be > 0"));
+            return Err(invalid(
+                "encoding.body.spring_hz",
+                self.spring_hz,
+                "must be > 0",
+            ));
         }
         if let Some(&s) = self.sensors.iter().find(|&&s| s >= self.vertices) {
             return Err(invalid("encoding.body.sensors", s, "must be < vertices"));
@@ -246,6 +254,9 @@ mod tests {
         assert_eq!(def.triangles.len(), 2);
         assert_eq!(def.edges.len(), 5);
         assert!(def.vertices.iter().copied().sum::<Vec2>().length() < 1e-6);
-        assert!(def.edges.iter().all(|e| e.actuated && e.frequency_hz == 50.0));
+        assert!(def
+            .edges
+            .iter()
+            .all(|e| e.actuated && e.frequency_hz == 50.0));
     }
 }

@@ -75,7 +75,9 @@ impl CmaEs {
     pub fn new(mean: Vec<f64>, sigma: f64, lambda: Option<usize>) -> CmaEs {
         let n = mean.len();
         let nf = n as f64;
-        let lambda = lambda.unwrap_or(4 + (3.0 * nf.ln()).floor() as usize).max(2);
+        let lambda = lambda
+            .unwrap_or(4 + (3.0 * nf.ln()).floor() as usize)
+            .max(2);
         let mu = lambda / 2;
         let raw: Vec<f64> = (1..=mu)
             .map(|i| ((lambda as f64 + 1.0) / 2.0).ln() - (i as f64).ln())
@@ -87,7 +89,8 @@ impl CmaEs {
         let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3).powi(2) + mu_eff);
-        let c_mu = (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
+        let c_mu =
+            (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         let identity: Vec<f64> = (0..n * n)
             .map(|k| if k / n == k % n { 1.0 } else { 0.0 })
@@ -303,7 +306,9 @@ mod tests {
         // Rosenbrock take several thousand evaluations (one local-minimum trap in a few runs);
         // bound 12,000 on the median of 5 seeds, budget 50,000 each.
         let runs: Vec<u64> = (0..5)
-            .map(|s| evals_to(rosenbrock, vec![0.0; 10], 0.5, None, 1e-10, 50_000, s).unwrap_or(u64::MAX))
+            .map(|s| {
+                evals_to(rosenbrock, vec![0.0; 10], 0.5, None, 1e-10, 50_000, s).unwrap_or(u64::MAX)
+            })
             .collect();
         assert!(median(runs.clone()) < 12_000, "rosenbrock: {runs:?}");
     }
@@ -325,7 +330,10 @@ mod tests {
                 .count()
         };
         let (small, large) = (successes(None), successes(Some(200)));
-        assert!(large >= 2 && large > small, "lambda 10: {small}/5, lambda 200: {large}/5");
+        assert!(
+            large >= 2 && large > small,
+            "lambda 10: {small}/5, lambda 200: {large}/5"
+        );
     }
 
     #[test]

@@ -108,7 +108,10 @@ impl Encoding {
             return Err(invalid(
                 "genome",
                 genome.len(),
-                format!("has the wrong length: the encoding has {} genes", genes.len()),
+                format!(
+                    "has the wrong length: the encoding has {} genes",
+                    genes.len()
+                ),
             ));
         }
         if let Some(i) = genome.iter().position(|g| !g.is_finite()) {
@@ -253,9 +256,12 @@ impl GaitEncoding {
             return None;
         }
         match (self.asymmetry, o.rhythm.shape) {
-            (Some(_), StrokeShape::Asymmetric { contraction_fraction }) => {
-                g.push(contraction_fraction as f64)
-            }
+            (
+                Some(_),
+                StrokeShape::Asymmetric {
+                    contraction_fraction,
+                },
+            ) => g.push(contraction_fraction as f64),
             (None, StrokeShape::Sine) => {}
             _ => return None,
         }
@@ -304,7 +310,9 @@ impl SensorControllerEncoding {
         let mut g = Vec::new();
         for e in 0..k {
             g.push(gene(format!("amplitude_bias[{e}]"), self.amplitude_bias));
-            g.extend((0..s).map(|j| gene(format!("amplitude_weight[{e}][{j}]"), self.amplitude_weight)));
+            g.extend(
+                (0..s).map(|j| gene(format!("amplitude_weight[{e}][{j}]"), self.amplitude_weight)),
+            );
             g.push(gene(format!("phase_bias[{e}]"), self.phase_bias));
             g.extend((0..s).map(|j| gene(format!("phase_weight[{e}][{j}]"), self.phase_weight)));
         }
@@ -523,7 +531,10 @@ impl BodyOscillatorEncoding {
         let mut g = self.body.genes();
         g.push(gene("angular_frequency", self.frequency));
         for (i, j) in self.body.pairs() {
-            g.push(gene(format!("amplitude_fraction[{i}-{j}]"), self.amplitude_fraction));
+            g.push(gene(
+                format!("amplitude_fraction[{i}-{j}]"),
+                self.amplitude_fraction,
+            ));
             g.push(gene(format!("phase[{i}-{j}]"), self.phase));
         }
         g
@@ -563,7 +574,9 @@ mod tests {
     use super::*;
 
     fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (*seed >> 11) as f64 / (1u64 << 53) as f64
     }
 
@@ -620,7 +633,11 @@ mod tests {
             panic!("a gait decodes to oscillators")
         };
         assert_eq!(o.edges[0].amplitude, 0.7);
-        assert!(e.decode(&g[1..]).unwrap_err().to_string().contains("wrong length"));
+        assert!(e
+            .decode(&g[1..])
+            .unwrap_err()
+            .to_string()
+            .contains("wrong length"));
         g[3] = f64::NAN;
         let err = e.decode(&g).unwrap_err().to_string();
         assert!(err.contains("genome[3] (amplitude[1])"), "{err}");

@@ -11,8 +11,8 @@ use glam::Vec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use shoal_env::{
-    EnvironmentDef, ParticleCloudDef, Scenario, Simulation, Starts, Start, StepSettings,
-    Swimmer, SwimmerSpec,
+    EnvironmentDef, ParticleCloudDef, Scenario, Simulation, Start, Starts, StepSettings, Swimmer,
+    SwimmerSpec,
 };
 use shoal_rigid::{BodyHandle, JointHandle};
 use std::time::Instant;
@@ -113,13 +113,12 @@ impl Evaluation {
 impl EvaluationSpec {
     /// Reads an evaluation spec from RON text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> EvolveResult<EvaluationSpec> {
-        let spec: EvaluationSpec =
-            crate::run::ron_options()
-                .from_str(text)
-                .map_err(|e| crate::error::EvolveError::Parse {
-                    path: origin.to_string(),
-                    message: e.to_string(),
-                })?;
+        let spec: EvaluationSpec = crate::run::ron_options().from_str(text).map_err(|e| {
+            crate::error::EvolveError::Parse {
+                path: origin.to_string(),
+                message: e.to_string(),
+            }
+        })?;
         spec.validate()?;
         Ok(spec)
     }
@@ -138,7 +137,10 @@ impl EvaluationSpec {
                 ));
             }
         }
-        let mut scenario = self.scenario(SwimmerSpec::chemotaxis(shoal_swimmers::Chemotaxis::SwimmerA), self.seed);
+        let mut scenario = self.scenario(
+            SwimmerSpec::chemotaxis(shoal_swimmers::Chemotaxis::SwimmerA),
+            self.seed,
+        );
         scenario.description = "evaluation spec check".into();
         scenario.validate()?;
         Ok(())
@@ -200,7 +202,13 @@ fn finish(
             let per_start: Vec<f64> = measures
                 .iter()
                 .map(|m| spec.fitness.value(m))
-                .map(|f| if f.is_nan() { FLOOR_FITNESS } else { f.max(FLOOR_FITNESS) })
+                .map(|f| {
+                    if f.is_nan() {
+                        FLOOR_FITNESS
+                    } else {
+                        f.max(FLOOR_FITNESS)
+                    }
+                })
                 .collect();
             let n = per_start.len() as f64;
             let mean = per_start.iter().sum::<f64>() / n;
@@ -230,7 +238,11 @@ fn evaluate_inner(genome: &[f64], seed: u64, spec: &EvaluationSpec) -> EvolveRes
     run_swimmer(spec.encoding.decode(genome)?, seed, spec)
 }
 
-fn run_swimmer(swimmer: SwimmerSpec, seed: u64, spec: &EvaluationSpec) -> EvolveResult<Vec<Measures>> {
+fn run_swimmer(
+    swimmer: SwimmerSpec,
+    seed: u64,
+    spec: &EvaluationSpec,
+) -> EvolveResult<Vec<Measures>> {
     let scenario = spec.scenario(swimmer, seed);
     scenario.validate()?;
     let steps = scenario.steps();
@@ -251,7 +263,11 @@ fn actuated_springs(swimmer: &Swimmer) -> Vec<(JointHandle, BodyHandle, BodyHand
             .iter()
             .map(|&e| {
                 let edge = s.def.edges[e];
-                (s.body.springs[e], s.body.nodes[edge.a], s.body.nodes[edge.b])
+                (
+                    s.body.springs[e],
+                    s.body.nodes[edge.a],
+                    s.body.nodes[edge.b],
+                )
             })
             .collect(),
         Swimmer::Triangle { swimmer, .. } => [0, 1]

@@ -88,11 +88,19 @@ impl Fitness {
     pub fn validate(&self) -> EvolveResult<()> {
         match self {
             Fitness::Distance { direction: Some(d) } if !(d.is_finite() && d.length() > 0.0) => {
-                Err(invalid("fitness.direction", d, "must be finite and non-zero"))
+                Err(invalid(
+                    "fitness.direction",
+                    d,
+                    "must be finite and non-zero",
+                ))
             }
             Fitness::Weighted(terms) => {
                 if terms.is_empty() {
-                    return Err(invalid("fitness", "Weighted([])", "needs at least one term"));
+                    return Err(invalid(
+                        "fitness",
+                        "Weighted([])",
+                        "needs at least one term",
+                    ));
                 }
                 for (w, f) in terms {
                     if !w.is_finite() {

@@ -20,7 +20,10 @@ pub use encoding::{
     BodyOscillatorEncoding, CtrnnEncoding, Encoding, GaitEncoding, Gene, SensorControllerEncoding,
 };
 pub use error::{EvolveError, EvolveResult};
-pub use evaluate::{evaluate, evaluate_batch, evaluate_batch_seeded, evaluate_swimmer, Evaluation, EvaluationSpec, Status};
+pub use evaluate::{
+    evaluate, evaluate_batch, evaluate_batch_seeded, evaluate_swimmer, Evaluation, EvaluationSpec,
+    Status,
+};
 pub use fitness::{Fitness, Measures, SourceDistance, FAILED_FITNESS};
 pub use mu_lambda::MuLambda;
 pub use run::{evolve, Checkpoint, GenerationRow, Optimiser, RunDef};

@@ -89,6 +89,10 @@ mod tests {
                 .collect();
             es.tell(&xs, &f);
         }
-        assert!(es.parents[0].iter().all(|v| (v - 0.3).abs() < 0.05), "{:?}", es.parents[0]);
+        assert!(
+            es.parents[0].iter().all(|v| (v - 0.3).abs() < 0.05),
+            "{:?}",
+            es.parents[0]
+        );
     }
 }

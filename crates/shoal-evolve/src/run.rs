@@ -149,7 +149,11 @@ impl RunDef {
         let n = self.evaluation.encoding.len();
         if let Some(g) = &self.initial {
             if g.len() != n || g.iter().any(|x| !x.is_finite()) {
-                return Err(invalid("initial", g.len(), format!("must be {n} finite genes")));
+                return Err(invalid(
+                    "initial",
+                    g.len(),
+                    format!("must be {n} finite genes"),
+                ));
             }
         }
         match self.optimiser {
@@ -163,7 +167,11 @@ impl RunDef {
             }
             Optimiser::MuLambda { mu, lambda, sigma } => {
                 if mu == 0 || lambda < mu {
-                    return Err(invalid("optimiser", (mu, lambda), "needs 1 <= mu <= lambda"));
+                    return Err(invalid(
+                        "optimiser",
+                        (mu, lambda),
+                        "needs 1 <= mu <= lambda",
+                    ));
                 }
                 if !(sigma.is_finite() && sigma > 0.0) {
                     return Err(invalid("optimiser.sigma", sigma, "must be finite and > 0"));
@@ -178,7 +186,13 @@ impl RunDef {
         genome
             .iter()
             .zip(&genes)
-            .map(|(g, b)| if b.hi > b.lo { (g - b.lo) / (b.hi - b.lo) } else { 0.5 })
+            .map(|(g, b)| {
+                if b.hi > b.lo {
+                    (g - b.lo) / (b.hi - b.lo)
+                } else {
+                    0.5
+                }
+            })
             .collect()
     }
 
@@ -205,7 +219,14 @@ impl RunDef {
             }
             Optimiser::MuLambda { mu, lambda, sigma } => {
                 let start = self.initial.as_ref().map(|_| x0.as_slice());
-                OptimiserState::MuLambda(MuLambda::new(x0.len(), mu, lambda, sigma, start, &mut rng))
+                OptimiserState::MuLambda(MuLambda::new(
+                    x0.len(),
+                    mu,
+                    lambda,
+                    sigma,
+                    start,
+                    &mut rng,
+                ))
             }
         };
         Checkpoint {
@@ -239,11 +260,22 @@ impl Checkpoint {
             OptimiserState::CmaEs(es) => es.tell(&unit, &fitness),
             OptimiserState::MuLambda(es) => es.tell(&unit, &fitness),
         }
-        let (best_k, _) = fitness
-            .iter()
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |(bk, bf), (k, &f)| if f > bf { (k, f) } else { (bk, bf) });
-        if self.best.as_ref().is_none_or(|(_, e)| fitness[best_k] > e.fitness) {
+        let (best_k, _) =
+            fitness
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |(bk, bf), (k, &f)| {
+                    if f > bf {
+                        (k, f)
+                    } else {
+                        (bk, bf)
+                    }
+                });
+        if self
+            .best
+            .as_ref()
+            .is_none_or(|(_, e)| fitness[best_k] > e.fitness)
+        {
             self.best = Some((genomes[best_k].clone(), evals[best_k].clone()));
         }
         let mut sorted = fitness.clone();

@@ -5,8 +5,8 @@
 use glam::Vec2;
 use shoal_env::{DragDef, EnvironmentDef, Starts};
 use shoal_evolve::{
-    evaluate_batch, evaluate_batch_seeded, evolve, Encoding, EvaluationSpec, Fitness,
-    GaitEncoding, Optimiser, RunDef, Status, FAILED_FITNESS,
+    evaluate_batch, evaluate_batch_seeded, evolve, Encoding, EvaluationSpec, Fitness, GaitEncoding,
+    Optimiser, RunDef, Status, FAILED_FITNESS,
 };
 
 fn spec() -> EvaluationSpec {
@@ -23,7 +23,10 @@ fn spec() -> EvaluationSpec {
         // 0.7 s warm-up then 0.5 s of strokes: short, but long enough for gaits to differ.
         duration: 1.2,
         step: Default::default(),
-        fitness: Fitness::Weighted(vec![(1.0, Fitness::Forward), (0.01, Fitness::CostOfTransport)]),
+        fitness: Fitness::Weighted(vec![
+            (1.0, Fitness::Forward),
+            (0.01, Fitness::CostOfTransport),
+        ]),
         seed: 5,
     }
 }
@@ -172,6 +175,9 @@ fn a_killed_run_resumes_and_ends_identical() {
     // Another run in the same folder is refused.
     let mut other = run.clone();
     other.seed = 10;
-    assert!(evolve(&other, &whole, |_| {}).unwrap_err().to_string().contains("different run"));
+    assert!(evolve(&other, &whole, |_| {})
+        .unwrap_err()
+        .to_string()
+        .contains("different run"));
     let _ = std::fs::remove_dir_all(&base);
 }
