@@ -1,6 +1,9 @@
 //! What the `evolve_*` examples share: their command line, running the evolution, and the
 //! comparison of a swimmer with the best genome on the same starts.
 
+// Each example uses part of this module.
+#![allow(dead_code)]
+
 use shoal::env::SwimmerSpec;
 use shoal::evolve::{evaluate_swimmer, Checkpoint, Evaluation, EvaluationSpec, RunDef};
 use std::path::PathBuf;
@@ -42,13 +45,12 @@ impl Args {
                 .get(i + 1)
                 .cloned()
                 .unwrap_or_else(|| fail(format!("--{key} needs a value")));
-            let bad = |_| fail(format!("--{key} {value}: not a valid value"));
             match key.as_str() {
-                "generations" => a.generations = value.parse().unwrap_or_else(bad),
-                "population" => a.population = value.parse().unwrap_or_else(bad),
-                "duration" => a.duration = value.parse().unwrap_or_else(bad),
-                "seed" => a.seed = value.parse().unwrap_or_else(bad),
-                "threads" => a.threads = value.parse().unwrap_or_else(bad),
+                "generations" => a.generations = parsed(name, &key, &value),
+                "population" => a.population = parsed(name, &key, &value),
+                "duration" => a.duration = parsed(name, &key, &value),
+                "seed" => a.seed = parsed(name, &key, &value),
+                "threads" => a.threads = parsed(name, &key, &value),
                 "out" => a.out = PathBuf::from(&value),
                 _ => a.extra.push((key, value)),
             }
@@ -95,6 +97,13 @@ pub fn run(def: &RunDef, args: &Args) -> Checkpoint {
         args.out.join("best.ron").display()
     );
     state
+}
+
+fn parsed<T: std::str::FromStr>(name: &str, key: &str, value: &str) -> T {
+    value.parse().unwrap_or_else(|_| {
+        eprintln!("{name}: --{key} {value}: not a valid value");
+        std::process::exit(2)
+    })
 }
 
 /// The best genome's swimmer.
