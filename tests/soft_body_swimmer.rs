@@ -21,11 +21,11 @@ fn soft_triangle(controller: SoftController) -> SwimmerSpec {
 }
 
 fn state_bits(sim: &Simulation) -> Vec<[u32; 5]> {
-    sim.swimmer
+    sim.swimmer()
         .bodies()
         .iter()
         .map(|&b| {
-            let body = sim.world.body(b);
+            let body = sim.world().body(b);
             let (p, v) = (body.position(), body.linear_velocity());
             [p.x, p.y, body.angle(), v.x, v.y].map(f32::to_bits)
         })

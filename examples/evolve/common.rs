@@ -56,7 +56,7 @@ impl Args {
             }
             i += 2;
         }
-        if a.population < 2 || a.generations == 0 || !(a.duration > 0.7) {
+        if a.population < 2 || a.generations == 0 || a.duration.is_nan() || a.duration <= 0.7 {
             fail(
                 "need --population >= 2, --generations >= 1 and --duration > 0.7 (the warm-up)"
                     .into(),

@@ -20,6 +20,8 @@ pub enum TriangleControl {
 }
 
 /// What to build and how to drive it.
+// One per run, never copied in a loop: boxing the jet's large definition would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum SwimmerSpec {
@@ -76,6 +78,8 @@ pub struct Pose {
 }
 
 /// A built swimmer with its controller state.
+// One per simulation, never moved in a loop.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub enum Swimmer {
     /// Triangular swimmer.

@@ -101,7 +101,7 @@ impl BodyEncoding {
                 "must be finite and > 0",
             ));
         }
-        if !(self.spring_hz.0 > 0.0) {
+        if self.spring_hz.0.is_nan() || self.spring_hz.0 <= 0.0 {
             return Err(invalid(
                 "encoding.body.spring_hz",
                 self.spring_hz,

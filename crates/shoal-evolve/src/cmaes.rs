@@ -7,6 +7,9 @@
 //! and resumes bit for bit. The eigendecomposition of C is `nalgebra`'s symmetric one, done
 //! every generation (genomes here have tens to hundreds of genes).
 
+// Index loops read as the tutorial's formulas (sums over i and j).
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::DMatrix;
 use rand::Rng;
 pub(crate) use rand_distr_normal::standard_normal;

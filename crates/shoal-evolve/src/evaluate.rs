@@ -289,22 +289,27 @@ fn actuated_springs(swimmer: &Swimmer) -> Vec<(JointHandle, BodyHandle, BodyHand
 /// reaction force on node `b` over the step and `Δx` the nodes' displacements over it.
 fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<Measures> {
     let start = sim.pose();
-    let source = sim.source;
-    let dt = sim.settings.dt;
+    let source = sim.source();
+    let dt = sim.settings().dt;
     let springs = if needs_work {
-        actuated_springs(&sim.swimmer)
+        actuated_springs(sim.swimmer())
     } else {
         vec![]
     };
     let mass: f64 = sim
-        .swimmer
+        .swimmer()
         .bodies()
         .iter()
-        .map(|&b| sim.world.body(b).mass() as f64)
+        .map(|&b| sim.world().body(b).mass() as f64)
         .sum();
     let mut last: Vec<(Vec2, Vec2)> = springs
         .iter()
-        .map(|&(_, a, b)| (sim.world.body(a).position(), sim.world.body(b).position()))
+        .map(|&(_, a, b)| {
+            (
+                sim.world().body(a).position(),
+                sim.world().body(b).position(),
+            )
+        })
         .collect();
     let mut work = 0.0f64;
     let mut distance_sum = 0.0f64;
@@ -313,8 +318,11 @@ fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<M
             sim.step()?;
             distance_sum += sim.pose().center.distance(source) as f64;
             for (k, &(j, a, b)) in springs.iter().enumerate() {
-                let (pa, pb) = (sim.world.body(a).position(), sim.world.body(b).position());
-                let f = sim.world.joint(j).reaction_force(1.0 / dt);
+                let (pa, pb) = (
+                    sim.world().body(a).position(),
+                    sim.world().body(b).position(),
+                );
+                let f = sim.world().joint(j).reaction_force(1.0 / dt);
                 let dw = f.dot((pb - last[k].1) - (pa - last[k].0)) as f64;
                 work += dw.max(0.0);
                 last[k] = (pa, pb);

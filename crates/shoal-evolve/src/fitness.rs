@@ -22,7 +22,7 @@ pub enum SourceDistance {
 }
 
 /// What is maximised. Every term is computed per start and then averaged over the starts.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub enum Fitness {
     /// Net displacement of the centre, m; along `direction` (world frame, normalised) when given.
     Distance {
@@ -31,6 +31,7 @@ pub enum Fitness {
         direction: Option<Vec2>,
     },
     /// Displacement along the start heading, m (forward swimming from any start).
+    #[default]
     Forward,
     /// Net displacement over the whole duration, m/s.
     Speed,
@@ -41,12 +42,6 @@ pub enum Fitness {
     CostOfTransport,
     /// `sum weight × term`.
     Weighted(Vec<(f64, Fitness)>),
-}
-
-impl Default for Fitness {
-    fn default() -> Self {
-        Fitness::Forward
-    }
 }
 
 /// What a run measured of one start, from which any fitness is computed.

@@ -96,6 +96,8 @@ pub struct GenerationRow {
 }
 
 /// Optimiser state.
+// One per run.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum OptimiserState {
     /// CMA-ES.
