@@ -9,6 +9,8 @@ pub use shoal_render as render;
 pub use shoal_rigid as rigid;
 pub use shoal_swimmers as swimmers;
 
+/// `shoal evaluate` and `shoal evolve` (progress bars: `cli` feature).
+#[cfg(feature = "cli")]
 pub mod evolution;
 pub mod experiments;
 pub mod frames;
