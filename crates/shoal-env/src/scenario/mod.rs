@@ -316,7 +316,9 @@ impl Scenario {
                 Some(d.groups)
             }
             EnvironmentDef::MobileTank(d) => Some(d.groups),
-            EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => None,
+            EnvironmentDef::OpenWater(_) | EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => {
+                None
+            }
         };
         if let Some(g) = groups {
             if g > limits::MAX_GROUPS {
@@ -358,6 +360,24 @@ impl Scenario {
                     "environment.reach_body_lengths"
                 };
                 (&d.water, d.groups, side, field)
+            }
+            EnvironmentDef::OpenWater(d) => {
+                let side = d
+                    .side
+                    .unwrap_or(length * (1.0 + 2.0 * d.reach_body_lengths));
+                let field = if d.side.is_some() {
+                    "environment.side"
+                } else {
+                    "environment.reach_body_lengths"
+                };
+                // Still water plus the held ring, at `fill` particles per lattice cell.
+                let ring = 2.0 * d.ring_diameters * d.water.diameter();
+                let layers = if d.fill.is_finite() {
+                    d.fill.ceil().clamp(1.0, 1e6) as u32
+                } else {
+                    1
+                };
+                (&d.water, layers, side + ring, field)
             }
             EnvironmentDef::Drag(_) | EnvironmentDef::NoFluid => return Ok(()),
         };
@@ -420,6 +440,8 @@ impl Scenario {
                 "swimmer.controller.angular_frequency",
                 controller.angular_frequency,
             ),
+            // Its controller checks its own rates against the step (`check_step` below).
+            SwimmerSpec::SoftBody { .. } => ("swimmer.controller", 0.0),
         };
         if w > nyquist {
             return Err(invalid_owned(
@@ -473,6 +495,12 @@ impl Scenario {
                     }
                 }
                 (pacemaker.shape, "swimmer.pacemaker")
+            }
+            SwimmerSpec::SoftBody { body, controller } => {
+                return body
+                    .validate(controller)
+                    .and_then(|()| controller.check_step(self.step.dt))
+                    .map_err(|e| relocate_soft_body(EnvError::from(e)));
             }
             SwimmerSpec::Jet { controller: c, .. } => {
                 finite_positive(
@@ -741,6 +769,23 @@ fn finite_non_negative(field: &str, v: f64) -> ScenarioResult<()> {
     } else {
         Err(invalid(field, v, "must be finite and >= 0"))
     }
+}
+
+/// Renames a soft body's or its controller's error fields to their paths in the scenario.
+fn relocate_soft_body(e: EnvError) -> ScenarioError {
+    let mut e = ScenarioError::Env(e);
+    for (type_name, prefix) in [
+        ("SoftSwimmerDef", "swimmer.body"),
+        ("SoftBodyDef", "swimmer.body"),
+        ("ScaleDef", "swimmer.body.scale"),
+        ("EdgeSpring", "swimmer.body.edges"),
+        ("Oscillators", "swimmer.controller"),
+        ("Modulated", "swimmer.controller"),
+        ("Ctrnn", "swimmer.controller"),
+    ] {
+        e = relocate_invalid(e, type_name, prefix);
+    }
+    e
 }
 
 /// Renames an engine error's `TypeName.field` to its path in the scenario, `prefix.field`.
