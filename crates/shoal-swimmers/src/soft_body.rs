@@ -25,7 +25,10 @@ pub struct EdgeSpring {
     /// Largest force the edge's spring may exert, N (> 0; infinite = no limit, the paper's
     /// model). An actuator of bounded strength: see `DistanceJointDef::max_force`. Left out of
     /// a scenario, no limit.
-    #[serde(default = "shoal_rigid::joints::unlimited_force")]
+    #[serde(
+        default = "shoal_rigid::joints::unlimited_force",
+        skip_serializing_if = "shoal_rigid::joints::is_unlimited_force"
+    )]
     pub max_force: f32,
 }
 

@@ -34,7 +34,10 @@ pub struct DistanceJointDef {
     /// clamped to ±`max_force`·dt, as Box2D clamps a motor's. A finite limit makes the joint an
     /// actuator of bounded strength, which can no longer push off an obstacle with whatever
     /// force it takes to reach its rest length.
-    #[serde(default = "unlimited_force")]
+    #[serde(
+        default = "unlimited_force",
+        skip_serializing_if = "is_unlimited_force"
+    )]
     pub max_force: f32,
     /// Whether the two bodies may collide with each other.
     pub collide_connected: bool,
@@ -43,6 +46,12 @@ pub struct DistanceJointDef {
 /// The default [`DistanceJointDef::max_force`]: no limit.
 pub fn unlimited_force() -> f32 {
     f32::INFINITY
+}
+
+/// Whether `max_force` is the default, no limit (such a field is left out when written, as
+/// scenario files hold finite numbers only).
+pub fn is_unlimited_force(max_force: &f32) -> bool {
+    *max_force == f32::INFINITY
 }
 
 impl DistanceJointDef {

@@ -36,7 +36,8 @@ use crate::math::Transform;
 use crate::solver_data::{SolverBody, SolverData};
 
 pub use defs::{
-    unlimited_force, DistanceJointDef, JointDef, PrismaticJointDef, RevoluteJointDef, WeldJointDef,
+    is_unlimited_force, unlimited_force, DistanceJointDef, JointDef, PrismaticJointDef,
+    RevoluteJointDef, WeldJointDef,
 };
 pub use distance::DistanceJoint;
 pub use prismatic::PrismaticJoint;
