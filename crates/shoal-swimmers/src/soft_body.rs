@@ -222,9 +222,12 @@ impl SoftBodyDef {
                 "needs at least one triangle",
             ));
         }
+        // The body's size, measured from its first vertex: the body may sit anywhere in the
+        // world, and its triangles' areas do not grow with the distance from the origin.
+        let first = v.first().copied().unwrap_or_default();
         let extent = v
             .iter()
-            .fold(0.0f32, |m, p| m.max(p.abs().max_element()))
+            .fold(0.0f32, |m, p| m.max((*p - first).abs().max_element()))
             .max(1e-3);
         for (i, t) in self.triangles.iter().enumerate() {
             let (a, b, c) = (v[t[0]], v[t[1]], v[t[2]]);
