@@ -24,6 +24,8 @@ mod tests_prismatic;
 #[cfg(test)]
 mod tests_revolute;
 #[cfg(test)]
+mod tests_support;
+#[cfg(test)]
 mod tests_validation;
 #[cfg(test)]
 mod tests_weld;

@@ -3,36 +3,53 @@
 
 use glam::Vec2;
 
-use super::harness::{read_trace, Rig, RigBody};
+use super::tests_support::{body_with_mass, dynamic, fixed, joint, read_trace, step};
 use super::DistanceJointDef;
-use crate::handle::BodyHandle;
+use crate::body::BodyDef;
+use crate::fixture::FixtureDef;
+use crate::handle::{BodyHandle, JointHandle};
 use crate::settings::LINEAR_SLOP;
-use crate::shape::{CircleShape, Shape};
+use crate::shape::CircleShape;
+use crate::world::World;
 
 const DT: f32 = 0.001;
 
 /// Two 1 kg bodies 2.5 m apart on the x axis, anchors at the centres (so no lever arms), joined
 /// by a spring of rest length 2 m: the relative motion is a 1-D oscillator of reduced mass
-/// 0.5 kg.
-fn spring_rig(hz: f32, zeta: f32) -> (Rig, BodyHandle, BodyHandle) {
-    let mut rig = Rig::new(Vec2::ZERO);
-    let a = rig.add_body(RigBody::dynamic(Vec2::ZERO, 1.0, 1.25e-5));
-    let b = rig.add_body(RigBody::dynamic(Vec2::new(2.5, 0.0), 1.0, 1.25e-5));
+/// 0.5 kg. No gravity; `with` may change the joint definition before it is created.
+fn spring_world_with(
+    hz: f32,
+    zeta: f32,
+    with: impl FnOnce(&mut DistanceJointDef),
+) -> (World, BodyHandle, BodyHandle, JointHandle) {
+    let mut world = World::new(Vec2::ZERO);
+    let a = dynamic(&mut world, Vec2::ZERO, 1.0, 1.25e-5);
+    let b = dynamic(&mut world, Vec2::new(2.5, 0.0), 1.0, 1.25e-5);
     let mut def = DistanceJointDef::new(a, b);
     def.length = 2.0;
     def.frequency_hz = hz;
     def.damping_ratio = zeta;
-    rig.add_joint(def);
-    (rig, a, b)
+    with(&mut def);
+    let j = joint(&mut world, def);
+    (world, a, b, j)
+}
+
+fn spring_world(hz: f32, zeta: f32) -> (World, BodyHandle, BodyHandle, JointHandle) {
+    spring_world_with(hz, zeta, |_| {})
+}
+
+/// Separation of the two centres of mass, m.
+fn separation(world: &World, a: BodyHandle, b: BodyHandle) -> f32 {
+    (world.body(b).world_center() - world.body(a).world_center()).length()
 }
 
 /// Separation errors `x_n = |c_B − c_A| − 2` before step 0..=steps.
 fn simulate(hz: f32, zeta: f32, steps: usize, iterations: (u32, u32)) -> Vec<f64> {
-    let (mut rig, a, b) = spring_rig(hz, zeta);
+    let (mut world, a, b, _) = spring_world(hz, zeta);
     let mut xs = Vec::with_capacity(steps + 1);
     for _ in 0..=steps {
-        xs.push(((rig.body(b).c - rig.body(a).c).length() - 2.0) as f64);
-        rig.step(DT, iterations.0, iterations.1);
+        xs.push((separation(&world, a, b) - 2.0) as f64);
+        step(&mut world, DT, iterations.0, iterations.1);
     }
     xs
 }
@@ -194,22 +211,30 @@ fn critically_damped_spring_does_not_overshoot() {
 
 /// The reference set-up: circles r = 0.005 m at density 1/(π r²) (mass 1 kg as liquidfun
 /// computes it), at (0,0) and (2.5,0), rest length 2 m, dt 1 ms, no gravity.
-fn trace_rig(hz: f32) -> (Rig, BodyHandle, BodyHandle) {
-    let circle = Shape::Circle(CircleShape::new(Vec2::ZERO, 0.005).unwrap());
+fn trace_world(hz: f32) -> (World, BodyHandle, BodyHandle) {
+    let circle = CircleShape::new(Vec2::ZERO, 0.005).unwrap();
     let density = 12732.3955;
-    let mut rig = Rig::new(Vec2::ZERO);
-    let a = rig.add_body(RigBody::from_shape(Vec2::ZERO, &circle, density));
-    let b = rig.add_body(RigBody::from_shape(Vec2::new(2.5, 0.0), &circle, density));
+    let mut world = World::new(Vec2::ZERO);
+    let mut body = |x: f32| {
+        let h = world
+            .create_body(&BodyDef::dynamic(Vec2::new(x, 0.0)))
+            .unwrap();
+        world
+            .create_fixture(h, &FixtureDef::new(circle).with_density(density))
+            .unwrap();
+        h
+    };
+    let (a, b) = (body(0.0), body(2.5));
     let mut def = DistanceJointDef::new(a, b);
     def.length = 2.0;
     def.frequency_hz = hz;
     def.damping_ratio = 1.0;
-    rig.add_joint(def);
-    (rig, a, b)
+    joint(&mut world, def);
+    (world, a, b)
 }
 
 #[test]
-fn joints_only_island_reproduces_liquidfun_spring_traces() {
+fn world_reproduces_liquidfun_spring_traces() {
     for (file, hz, iters) in [
         ("trace_spring_100hz_8x3.csv", 100.0, (8, 3)),
         ("trace_spring_100hz_1x1.csv", 100.0, (1, 1)),
@@ -217,17 +242,17 @@ fn joints_only_island_reproduces_liquidfun_spring_traces() {
         ("trace_spring_10hz_1x1.csv", 10.0, (1, 1)),
     ] {
         let (_, rows) = read_trace(file);
-        let (mut rig, a, b) = trace_rig(hz);
+        let (mut world, a, b) = trace_world(hz);
         let mut worst = [0.0f64; 5];
         let mut mismatches = 0;
         for row in &rows {
-            let (pa, pb) = (rig.body(a), rig.body(b));
+            let (pa, pb) = (world.body(a), world.body(b));
             let ours = [
-                (pb.c - pa.c).length() as f64,
-                pa.c.x as f64,
-                pb.c.x as f64,
-                pa.v.x as f64,
-                pb.v.x as f64,
+                separation(&world, a, b) as f64,
+                pa.world_center().x as f64,
+                pb.world_center().x as f64,
+                pa.linear_velocity().x as f64,
+                pb.linear_velocity().x as f64,
             ];
             for k in 0..5 {
                 // `%.9g` round-trips f32, so bit-identical results parse back equal.
@@ -235,7 +260,7 @@ fn joints_only_island_reproduces_liquidfun_spring_traces() {
                 let scale = row[k + 1].abs().max(1.0);
                 worst[k] = worst[k].max((ours[k] - row[k + 1]).abs() / scale);
             }
-            rig.step(DT, iters.0, iters.1);
+            step(&mut world, DT, iters.0, iters.1);
         }
         // Same f32 operations in the same order as Box2D: bit-identical here (the soft joint
         // has no transcendental calls besides sin/cos of 0); if a libm ever rounded
@@ -253,29 +278,42 @@ fn joints_only_island_reproduces_liquidfun_spring_traces() {
 
 #[test]
 fn rigid_rod_keeps_its_length_while_the_pair_spins() {
-    let mut rig = Rig::new(Vec2::ZERO);
-    let a = rig.add_body(RigBody::dynamic(Vec2::ZERO, 1.0, 0.02));
-    let b = rig.add_body(RigBody::dynamic(Vec2::new(1.0, 0.2), 3.0, 0.05));
-    rig.body_mut(a).v = Vec2::new(0.0, -6.0);
-    rig.body_mut(b).v = Vec2::new(1.0, 2.0);
-    rig.body_mut(b).w = 4.0;
+    let mut world = World::new(Vec2::ZERO);
+    let a = body_with_mass(
+        &mut world,
+        BodyDef {
+            linear_velocity: Vec2::new(0.0, -6.0),
+            ..BodyDef::dynamic(Vec2::ZERO)
+        },
+        1.0,
+        0.02,
+    );
+    let b = body_with_mass(
+        &mut world,
+        BodyDef {
+            linear_velocity: Vec2::new(1.0, 2.0),
+            angular_velocity: 4.0,
+            ..BodyDef::dynamic(Vec2::new(1.0, 0.2))
+        },
+        3.0,
+        0.05,
+    );
     // Off-centre anchors, so the rod also torques the bodies.
     let def = DistanceJointDef::initialize(
         a,
-        &rig.body(a).transform(),
+        &world.body(a).transform(),
         b,
-        &rig.body(b).transform(),
+        &world.body(b).transform(),
         Vec2::new(0.1, 0.05),
         Vec2::new(0.9, 0.1),
     );
     let rest = def.length;
-    rig.add_joint(def);
-    let j = 0;
+    let j = joint(&mut world, def);
     for _ in 0..2000 {
-        rig.step(DT, 8, 3);
-        let joint = rig.joints[j].as_distance().unwrap();
-        let pa = rig.body(a).transform().apply(joint.local_anchor_a());
-        let pb = rig.body(b).transform().apply(joint.local_anchor_b());
+        step(&mut world, DT, 8, 3);
+        let rod = world.joint(j).as_distance().unwrap();
+        let pa = world.body(a).transform().apply(rod.local_anchor_a());
+        let pb = world.body(b).transform().apply(rod.local_anchor_b());
         // Position iterations stop once |C| < linear slop; the velocity solve keeps the drift
         // per step far below that, so the rod never strays beyond the slop.
         assert!(((pb - pa).length() - rest).abs() < LINEAR_SLOP);
@@ -284,28 +322,31 @@ fn rigid_rod_keeps_its_length_while_the_pair_spins() {
 
 #[test]
 fn changing_the_rest_length_every_step_is_followed() {
-    let (mut rig, a, b) = spring_rig(10.0, 1.0);
-    rig.joints[0]
+    let (mut world, a, b, j) = spring_world(10.0, 1.0);
+    world
+        .joint_mut(j)
         .as_distance_mut()
         .unwrap()
         .set_length(2.5)
         .unwrap();
     // Starting at rest at the new rest length: nothing moves.
     for _ in 0..10 {
-        rig.step(DT, 8, 3);
+        step(&mut world, DT, 8, 3);
     }
-    assert!((rig.body(b).c - rig.body(a).c - Vec2::new(2.5, 0.0)).length() < 1e-6);
+    let gap = world.body(b).world_center() - world.body(a).world_center();
+    assert!((gap - Vec2::new(2.5, 0.0)).length() < 1e-6);
     // A slow ramp: the critically damped 10 Hz spring lags the target by about 2ζ/ω × rate.
     for i in 0..2000 {
         let target = 2.5 - 0.25 * (i as f32 * DT);
-        rig.joints[0]
+        world
+            .joint_mut(j)
             .as_distance_mut()
             .unwrap()
             .set_length(target)
             .unwrap();
-        rig.step(DT, 8, 3);
+        step(&mut world, DT, 8, 3);
     }
-    let sep = (rig.body(b).c - rig.body(a).c).length();
+    let sep = separation(&world, a, b);
     let target = 2.5 - 0.25 * 2.0;
     let lag = 2.0 / (2.0 * std::f32::consts::PI * 10.0) * 0.25;
     // Within 20 % of the steady ramp lag (the discrete lag is slightly larger; see the
@@ -314,7 +355,11 @@ fn changing_the_rest_length_every_step_is_followed() {
         (sep - (target + lag)).abs() < 0.2 * lag,
         "sep {sep}, target {target}, lag {lag}"
     );
-    let err = rig.joints[0].as_distance_mut().unwrap().set_length(-1.0);
+    let err = world
+        .joint_mut(j)
+        .as_distance_mut()
+        .unwrap()
+        .set_length(-1.0);
     assert_eq!(
         err.unwrap_err().to_string(),
         "invalid DistanceJoint.length = -1.0: must be finite and >= 0"
@@ -327,26 +372,26 @@ fn hanging_mass_stretches_the_spring_by_g_over_omega_squared() {
     // its centre, m_eff is the body's mass, so the static stretch is m g / k = g / ω²
     // whatever the mass, and the joint carries the weight.
     for (hz, mass) in [(2.0f32, 3.0f32), (5.0, 0.2)] {
-        let mut rig = Rig::new(Vec2::new(0.0, -10.0));
-        let ground = rig.add_body(RigBody::fixed(Vec2::ZERO));
-        let bob = rig.add_body(RigBody::dynamic(Vec2::new(0.0, -1.0), mass, 0.01));
+        let mut world = World::new(Vec2::new(0.0, -10.0));
+        let ground = fixed(&mut world, Vec2::ZERO);
+        let bob = dynamic(&mut world, Vec2::new(0.0, -1.0), mass, 0.01);
         let mut def = DistanceJointDef::new(ground, bob);
         def.length = 1.0;
         def.frequency_hz = hz;
         def.damping_ratio = 1.0;
-        rig.add_joint(def);
+        let j = joint(&mut world, def);
         for _ in 0..5000 {
-            rig.step(DT, 8, 3);
+            step(&mut world, DT, 8, 3);
         }
         let omega = 2.0 * std::f32::consts::PI * hz;
-        let stretch = -rig.body(bob).c.y - 1.0;
+        let stretch = -world.body(bob).world_center().y - 1.0;
         // The discrete steady state is exact (bias/γ = C h k), so only rounding and the
         // remains of the critically damped transient (e^{−ωt}, t = 5 s: < 1e-20) are left.
         assert!(
             (stretch - 10.0 / (omega * omega)).abs() < 1e-5,
             "{hz} Hz: stretch {stretch}"
         );
-        let f = rig.joints[0].reaction_force(1.0 / DT);
+        let f = world.joint(j).reaction_force(1.0 / DT);
         // The reaction is the force on B: up, balancing the weight.
         assert!(
             (f.y - mass * 10.0).abs() < 1e-3 * mass * 10.0,
@@ -360,25 +405,17 @@ fn hanging_mass_stretches_the_spring_by_g_over_omega_squared() {
 /// 100 steps of 10 N both move towards each other at 1 m/s. Tolerance: f32 sums of 100 terms.
 #[test]
 fn a_force_limited_spring_pulls_with_its_limit() {
-    let (mut rig, a, b) = spring_rig(100.0, 1.0);
     let limit = 10.0;
-    rig.joints[0] = super::Joint::new(
-        &DistanceJointDef {
-            length: 2.0,
-            frequency_hz: 100.0,
-            damping_ratio: 1.0,
-            max_force: limit,
-            ..DistanceJointDef::new(a, b)
-        }
-        .into(),
-    )
-    .unwrap();
+    let (mut world, a, b, j) = spring_world_with(100.0, 1.0, |def| def.max_force = limit);
     for _ in 0..100 {
-        rig.step(DT, 8, 3);
-        let impulse = rig.joints[0].as_distance().unwrap().impulse();
+        step(&mut world, DT, 8, 3);
+        let impulse = world.joint(j).as_distance().unwrap().impulse();
         assert!((impulse + limit * DT).abs() < 1e-9, "impulse {impulse} N s");
     }
-    let (va, vb) = (rig.body(a).v, rig.body(b).v);
+    let (va, vb) = (
+        world.body(a).linear_velocity(),
+        world.body(b).linear_velocity(),
+    );
     assert!(
         (va.x - 1.0).abs() < 1e-4 && (vb.x + 1.0).abs() < 1e-4,
         "{va} {vb}"
@@ -391,16 +428,23 @@ fn a_force_limited_spring_pulls_with_its_limit() {
 #[test]
 fn an_unreached_force_limit_changes_no_bit() {
     let run = |limit: f32| {
-        let (mut rig, a, b) = spring_rig(4.0, 0.3);
-        rig.joints[0]
+        let (mut world, a, b, j) = spring_world(4.0, 0.3);
+        world
+            .joint_mut(j)
             .as_distance_mut()
             .unwrap()
             .set_max_force(limit)
             .unwrap();
         let mut trace = Vec::new();
         for _ in 0..500 {
-            rig.step(DT, 8, 3);
-            trace.push((rig.body(a).c, rig.body(b).c, rig.body(a).v, rig.body(b).v));
+            step(&mut world, DT, 8, 3);
+            let (ba, bb) = (world.body(a), world.body(b));
+            trace.push((
+                ba.world_center(),
+                bb.world_center(),
+                ba.linear_velocity(),
+                bb.linear_velocity(),
+            ));
         }
         trace
     };
