@@ -14,8 +14,6 @@ mod revolute;
 mod weld;
 
 #[cfg(test)]
-mod harness;
-#[cfg(test)]
 mod tests_distance;
 #[cfg(test)]
 mod tests_edge_cases;

@@ -3,18 +3,28 @@
 
 use glam::Vec2;
 
-use super::harness::{Rig, RigBody};
+use super::tests_support::{body_with_mass, dynamic, fixed, joint, step};
 use super::{DistanceJointDef, JointDef, PrismaticJointDef, RevoluteJointDef, WeldJointDef};
+use crate::body::{BodyDef, BodyType};
 use crate::settings::{ANGULAR_SLOP, LINEAR_SLOP};
+use crate::world::World;
 
 const DT: f32 = 0.001;
 
 #[test]
-fn joints_between_two_static_bodies_stay_finite_and_idle() {
-    // Every effective mass is singular: Box2D's solves return zero instead of dividing by 0.
-    let mut rig = Rig::new(Vec2::new(0.0, -10.0));
-    let a = rig.add_body(RigBody::fixed(Vec2::ZERO));
-    let b = rig.add_body(RigBody::fixed(Vec2::new(1.0, 0.5)));
+fn joints_between_static_and_kinematic_bodies_stay_finite_and_idle() {
+    // Neither body has mass or inertia, so every effective mass is singular: Box2D's solves
+    // return zero instead of dividing by 0. (Two static bodies would never be solved: no
+    // island starts at a static body. A kinematic body at rest starts one, and the joints
+    // join it.)
+    let mut world = World::new(Vec2::new(0.0, -10.0));
+    let a = fixed(&mut world, Vec2::ZERO);
+    let b = world
+        .create_body(&BodyDef {
+            body_type: BodyType::Kinematic,
+            ..BodyDef::fixed(Vec2::new(1.0, 0.5))
+        })
+        .unwrap();
     let defs: [JointDef; 5] = [
         DistanceJointDef::new(a, b).into(),
         DistanceJointDef {
@@ -45,74 +55,88 @@ fn joints_between_two_static_bodies_stay_finite_and_idle() {
         }
         .into(),
     ];
-    for d in defs {
-        rig.add_joint(d);
-    }
+    let joints: Vec<_> = defs.into_iter().map(|d| joint(&mut world, d)).collect();
     for _ in 0..5 {
-        rig.step(DT, 8, 3);
+        step(&mut world, DT, 8, 3);
     }
-    for j in &rig.joints {
+    // The joints were in the solved island: their bodies' island was built and stepped.
+    assert!(world.body(b).is_awake());
+    for &h in &joints {
+        let j = world.joint(h);
         let (f, t) = (j.reaction_force(1.0 / DT), j.reaction_torque(1.0 / DT));
         assert!(f.is_finite() && t.is_finite(), "{j:?}");
     }
-    for body in &rig.bodies {
-        assert!(body.v == Vec2::ZERO && body.w == 0.0);
+    for h in [a, b] {
+        let body = world.body(h);
+        assert!(body.linear_velocity() == Vec2::ZERO && body.angular_velocity() == 0.0);
     }
-    assert_eq!(rig.body(b).c, Vec2::new(1.0, 0.5));
+    assert_eq!(world.body(b).world_center(), Vec2::new(1.0, 0.5));
 }
 
 #[test]
 fn coincident_distance_anchors_switch_the_row_off() {
     // Anchors closer than the linear slop have no direction; Box2D zeroes u instead of
     // normalising a near-zero vector, so nothing is pushed and nothing turns NaN.
-    let mut rig = Rig::new(Vec2::ZERO);
-    let a = rig.add_body(RigBody::dynamic(Vec2::ZERO, 1.0, 0.1));
-    let b = rig.add_body(RigBody::dynamic(Vec2::new(0.001, 0.0), 1.0, 0.1));
-    rig.body_mut(b).v = Vec2::new(0.0, 0.5);
-    rig.add_joint(DistanceJointDef {
-        length: 0.0,
-        frequency_hz: 5.0,
-        damping_ratio: 1.0,
-        ..DistanceJointDef::new(a, b)
-    });
-    rig.step(DT, 8, 3);
-    assert_eq!(rig.joints[0].reaction_force(1.0 / DT), Vec2::ZERO);
-    assert_eq!(rig.body(b).v, Vec2::new(0.0, 0.5));
-    assert_eq!(rig.body(a).v, Vec2::ZERO);
+    let mut world = World::new(Vec2::ZERO);
+    let a = dynamic(&mut world, Vec2::ZERO, 1.0, 0.1);
+    let b = body_with_mass(
+        &mut world,
+        BodyDef {
+            linear_velocity: Vec2::new(0.0, 0.5),
+            ..BodyDef::dynamic(Vec2::new(0.001, 0.0))
+        },
+        1.0,
+        0.1,
+    );
+    let j = joint(
+        &mut world,
+        DistanceJointDef {
+            length: 0.0,
+            frequency_hz: 5.0,
+            damping_ratio: 1.0,
+            ..DistanceJointDef::new(a, b)
+        },
+    );
+    step(&mut world, DT, 8, 3);
+    assert_eq!(world.joint(j).reaction_force(1.0 / DT), Vec2::ZERO);
+    assert_eq!(world.body(b).linear_velocity(), Vec2::new(0.0, 0.5));
+    assert_eq!(world.body(a).linear_velocity(), Vec2::ZERO);
 }
 
 #[test]
 fn welded_bodies_in_free_fall_feel_no_joint() {
     // Gravity accelerates both bodies alike, so the weld has nothing to hold: its impulse
     // stays at the rounding of the velocity difference (O(1e-7) of g h).
-    let mut rig = Rig::new(Vec2::new(0.0, -10.0));
-    let a = rig.add_body(RigBody::dynamic(Vec2::ZERO, 1.0, 0.2));
-    let b = rig.add_body(RigBody::dynamic(Vec2::new(1.0, 0.0), 3.0, 0.4));
-    let (ba, bb) = (rig.body(a), rig.body(b));
-    rig.add_joint(WeldJointDef::initialize(
+    let mut world = World::new(Vec2::new(0.0, -10.0));
+    let a = dynamic(&mut world, Vec2::ZERO, 1.0, 0.2);
+    let b = dynamic(&mut world, Vec2::new(1.0, 0.0), 3.0, 0.4);
+    let (ba, bb) = (world.body(a), world.body(b));
+    let def = WeldJointDef::initialize(
         a,
         &ba.transform(),
-        ba.a,
+        ba.angle(),
         b,
         &bb.transform(),
-        bb.a,
+        bb.angle(),
         Vec2::new(0.5, 0.0),
-    ));
+    );
+    let j = joint(&mut world, def);
     for _ in 0..500 {
-        rig.step(DT, 8, 3);
-        assert!(rig.joints[0].reaction_force(1.0 / DT).length() < 1e-4);
+        step(&mut world, DT, 8, 3);
+        assert!(world.joint(j).reaction_force(1.0 / DT).length() < 1e-4);
     }
-    let (ba, bb) = (rig.body(a), rig.body(b));
-    assert!((bb.c - ba.c - Vec2::new(1.0, 0.0)).length() < 1e-5);
-    assert!((ba.v.y + 5.0).abs() < 1e-3 && (bb.v.y + 5.0).abs() < 1e-3);
+    let (ba, bb) = (world.body(a), world.body(b));
+    assert!((bb.world_center() - ba.world_center() - Vec2::new(1.0, 0.0)).length() < 1e-5);
+    let (va, vb) = (ba.linear_velocity().y, bb.linear_velocity().y);
+    assert!((va + 5.0).abs() < 1e-3 && (vb + 5.0).abs() < 1e-3);
 }
 
 #[test]
 fn equal_revolute_limits_lock_the_angle() {
     // Limits within 2 × 2° of each other are held as an equality, like a weld on the angle.
-    let mut rig = Rig::new(Vec2::new(0.0, -10.0));
-    let ground = rig.add_body(RigBody::fixed(Vec2::ZERO));
-    let arm = rig.add_body(RigBody::dynamic(Vec2::new(0.5, 0.0), 1.0, 1.0 / 12.0));
+    let mut world = World::new(Vec2::new(0.0, -10.0));
+    let ground = fixed(&mut world, Vec2::ZERO);
+    let arm = dynamic(&mut world, Vec2::new(0.5, 0.0), 1.0, 1.0 / 12.0);
     let mut def = RevoluteJointDef::new(ground, arm);
     def.local_anchor_b = Vec2::new(-0.5, 0.0);
     def.enable_limit = true;
@@ -122,19 +146,19 @@ fn equal_revolute_limits_lock_the_angle() {
     def.enable_motor = true;
     def.motor_speed = 5.0;
     def.max_motor_torque = 100.0;
-    rig.add_joint(def);
+    let j = joint(&mut world, def);
     for _ in 0..2000 {
-        rig.step(DT, 8, 3);
-        let a = rig.body(arm).a;
+        step(&mut world, DT, 8, 3);
+        let a = world.body(arm).angle();
         // Held at the lower value to within the slop the position pass tolerates.
         assert!((a - 0.01).abs() < ANGULAR_SLOP, "angle {a}");
     }
     assert_eq!(
-        rig.joints[0].as_revolute().unwrap().motor_torque(1.0 / DT),
+        world.joint(j).as_revolute().unwrap().motor_torque(1.0 / DT),
         0.0
     );
     // The equality row carries the weight's moment about the pin, m g L/2 = 5 N m (cos 0.01).
-    let torque = rig.joints[0].reaction_torque(1.0 / DT);
+    let torque = world.joint(j).reaction_torque(1.0 / DT);
     assert!(
         (torque - 5.0 * 0.01f32.cos()).abs() < 1e-2,
         "torque {torque}"
@@ -145,22 +169,32 @@ fn equal_revolute_limits_lock_the_angle() {
 fn prismatic_axis_turns_with_a_spinning_body_a() {
     // A free hub spinning at 2 rad/s with a slider on a radial axis, limited to
     // [0.4, 0.6] m: the slider must stay on the rotating axis and co-rotate with the hub.
-    let mut rig = Rig::new(Vec2::ZERO);
-    let hub = rig.add_body(RigBody::dynamic(Vec2::ZERO, 10.0, 1.0));
-    let slider = rig.add_body(RigBody::dynamic(Vec2::new(0.5, 0.0), 0.5, 0.01));
-    rig.body_mut(hub).w = 2.0;
-    rig.body_mut(slider).v = Vec2::new(0.0, 1.0);
-    rig.body_mut(slider).w = 2.0;
+    let mut world = World::new(Vec2::ZERO);
+    let spinning = BodyDef {
+        angular_velocity: 2.0,
+        ..BodyDef::dynamic(Vec2::ZERO)
+    };
+    let hub = body_with_mass(&mut world, spinning, 10.0, 1.0);
+    let slider = body_with_mass(
+        &mut world,
+        BodyDef {
+            position: Vec2::new(0.5, 0.0),
+            linear_velocity: Vec2::new(0.0, 1.0),
+            ..spinning
+        },
+        0.5,
+        0.01,
+    );
     let mut def = PrismaticJointDef::new(hub, slider);
     def.enable_limit = true;
     def.lower_translation = 0.4;
     def.upper_translation = 0.6;
-    rig.add_joint(def);
+    let j = joint(&mut world, def);
     for _ in 0..3000 {
-        rig.step(DT, 8, 3);
-        let (h, s) = (rig.body(hub), rig.body(slider));
+        step(&mut world, DT, 8, 3);
+        let (h, s) = (world.body(hub), world.body(slider));
         let axis = h.transform().q.apply(Vec2::X);
-        let offset = s.c - h.c;
+        let offset = s.world_center() - h.world_center();
         let perp = offset.dot(Vec2::new(-axis.y, axis.x));
         let along = offset.dot(axis);
         assert!(perp.abs() < LINEAR_SLOP, "off the axis by {perp}");
@@ -169,13 +203,15 @@ fn prismatic_axis_turns_with_a_spinning_body_a() {
             "translation {along}"
         );
         assert!(
-            (s.a - h.a).abs() < ANGULAR_SLOP,
+            (s.angle() - h.angle()).abs() < ANGULAR_SLOP,
             "relative angle {}",
-            s.a - h.a
+            s.angle() - h.angle()
         );
     }
     // The slider is flung out against the upper stop and co-rotates.
-    let j = rig.joints[0].as_prismatic().unwrap();
-    let t = j.joint_translation(&rig.body(hub).transform(), &rig.body(slider).transform());
+    let t = world.joint(j).as_prismatic().unwrap().joint_translation(
+        &world.body(hub).transform(),
+        &world.body(slider).transform(),
+    );
     assert!(t > 0.6 - LINEAR_SLOP, "translation {t}");
 }

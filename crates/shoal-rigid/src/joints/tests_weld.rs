@@ -2,42 +2,47 @@
 
 use glam::Vec2;
 
-use super::harness::{Rig, RigBody};
+use super::tests_support::{
+    angular_momentum, angular_momentum_scale, body_with_mass, dynamic, fixed, joint,
+    linear_momentum, step,
+};
 use super::{DistanceJointDef, JointDef, PrismaticJointDef, RevoluteJointDef, WeldJointDef};
-use crate::handle::BodyHandle;
+use crate::body::BodyDef;
+use crate::handle::{BodyHandle, JointHandle};
 use crate::settings::{ANGULAR_SLOP, LINEAR_SLOP};
+use crate::world::World;
 
 const DT: f32 = 0.001;
 
 /// A 1 kg, 1 m beam (I_c = 1/12 kg m²) centred at (0.5, 0) welded at the origin to the ground;
 /// gravity (0, −10).
-fn cantilever(frequency_hz: f32, damping_ratio: f32) -> (Rig, BodyHandle) {
-    let mut rig = Rig::new(Vec2::new(0.0, -10.0));
-    let ground = rig.add_body(RigBody::fixed(Vec2::ZERO));
-    let beam = rig.add_body(RigBody::dynamic(Vec2::new(0.5, 0.0), 1.0, 1.0 / 12.0));
-    let (g, b) = (rig.body(ground), rig.body(beam));
+fn cantilever(frequency_hz: f32, damping_ratio: f32) -> (World, BodyHandle, JointHandle) {
+    let mut world = World::new(Vec2::new(0.0, -10.0));
+    let ground = fixed(&mut world, Vec2::ZERO);
+    let beam = dynamic(&mut world, Vec2::new(0.5, 0.0), 1.0, 1.0 / 12.0);
+    let (g, b) = (world.body(ground), world.body(beam));
     let mut def = WeldJointDef::initialize(
         ground,
         &g.transform(),
-        g.a,
+        g.angle(),
         beam,
         &b.transform(),
-        b.a,
+        b.angle(),
         Vec2::ZERO,
     );
     def.frequency_hz = frequency_hz;
     def.damping_ratio = damping_ratio;
-    rig.add_joint(def);
-    (rig, beam)
+    let j = joint(&mut world, def);
+    (world, beam, j)
 }
 
 #[test]
 fn rigid_weld_holds_a_cantilever() {
-    let (mut rig, beam) = cantilever(0.0, 0.0);
+    let (mut world, beam, j) = cantilever(0.0, 0.0);
     for _ in 0..2000 {
-        rig.step(DT, 8, 3);
-        let b = rig.body(beam);
-        let anchor = b.transform().apply(rig.joints[0].local_anchor_b());
+        step(&mut world, DT, 8, 3);
+        let b = world.body(beam);
+        let anchor = b.transform().apply(world.joint(j).local_anchor_b());
         // Gravity pulls the beam by g h² = 1e-5 m per step before the 3x3 block and the
         // position pass take it back: the weld never opens by a hundredth of the slop.
         assert!(
@@ -45,14 +50,14 @@ fn rigid_weld_holds_a_cantilever() {
             "anchor opened to {anchor}"
         );
         assert!(
-            b.a.abs() < 0.01 * ANGULAR_SLOP,
+            b.angle().abs() < 0.01 * ANGULAR_SLOP,
             "beam sagged to {} rad",
-            b.a
+            b.angle()
         );
     }
     // The weld carries the weight (10 N up) and its moment about the anchor (5 N m).
-    let force = rig.joints[0].reaction_force(1.0 / DT);
-    let torque = rig.joints[0].reaction_torque(1.0 / DT);
+    let force = world.joint(j).reaction_force(1.0 / DT);
+    let torque = world.joint(j).reaction_torque(1.0 / DT);
     assert!(
         (force - Vec2::new(0.0, 10.0)).length() < 1e-2,
         "force {force}"
@@ -63,13 +68,18 @@ fn rigid_weld_holds_a_cantilever() {
 #[test]
 fn soft_weld_settles_at_the_static_deflection_of_its_angular_spring() {
     let (hz, zeta) = (4.0, 0.7);
-    let (mut rig, beam) = cantilever(hz, zeta);
+    let (mut world, beam, j) = cantilever(hz, zeta);
+    // The balance is checked to 1e-3 N m, i.e. 2e-5 rad of a 52.6 N m/rad spring. With
+    // sleeping allowed the beam falls asleep after 0.5 s slower than Box2D's sleep
+    // tolerances and keeps the angle it had then (measured 6.3e-3 N m off balance): the
+    // settled state is the check, so the scene does not sleep.
+    world.set_allow_sleeping(false);
     for _ in 0..5000 {
-        rig.step(DT, 8, 3);
-        let anchor = rig
+        step(&mut world, DT, 8, 3);
+        let anchor = world
             .body(beam)
             .transform()
-            .apply(rig.joints[0].local_anchor_b());
+            .apply(world.joint(j).local_anchor_b());
         // The point stays rigid while the angle springs.
         assert!(
             anchor.length() < 0.01 * LINEAR_SLOP,
@@ -80,10 +90,10 @@ fn soft_weld_settles_at_the_static_deflection_of_its_angular_spring() {
     // k = I_c ω². At rest its torque k θ balances the weight's moment m g (L/2) cos θ; in
     // the discrete form the steady impulse is −C h k exactly (bias/γ), so this holds to
     // rounding and the tail of the 4 Hz, ζ = 0.7 decay (e^{−17.6 × 5} ≈ 0).
-    let b = *rig.body(beam);
+    let b = world.body(beam);
     let omega = 2.0 * std::f32::consts::PI * hz;
-    let k = b.inertia() * omega * omega;
-    let theta = -b.a;
+    let k = b.inertia_about_center() * omega * omega;
+    let theta = -b.angle();
     let residual = k * theta - 1.0 * 10.0 * 0.5 * theta.cos();
     assert!(
         theta > 0.05,
@@ -93,12 +103,13 @@ fn soft_weld_settles_at_the_static_deflection_of_its_angular_spring() {
         residual.abs() < 1e-3,
         "spring torque off balance by {residual} N m"
     );
-    assert!(b.w.abs() < 1e-4, "still swinging at {} rad/s", b.w);
+    let w = b.angular_velocity();
+    assert!(w.abs() < 1e-4, "still swinging at {w} rad/s");
 }
 
 /// Four free bodies in a chain joined by each kind of joint, spinning and drifting, no gravity.
-fn free_chain(position_iterations_matter: bool) -> Rig {
-    let mut rig = Rig::new(Vec2::ZERO);
+fn free_chain(position_iterations_matter: bool) -> World {
+    let mut world = World::new(Vec2::ZERO);
     let centres = [
         Vec2::new(0.0, 0.0),
         Vec2::new(1.0, 0.2),
@@ -115,16 +126,19 @@ fn free_chain(position_iterations_matter: bool) -> Rig {
     ];
     let mut handles = Vec::new();
     for (i, (&c, &(v, w))) in centres.iter().zip(&velocities).enumerate() {
-        let mut b = RigBody::dynamic(c, 1.0 + 0.5 * i as f32, 0.05 + 0.02 * i as f32);
-        b.v = v;
-        b.w = w;
-        handles.push(rig.add_body(b));
+        let def = BodyDef {
+            linear_velocity: v,
+            angular_velocity: w,
+            ..BodyDef::dynamic(c)
+        };
+        let (mass, inertia) = (1.0 + 0.5 * i as f32, 0.05 + 0.02 * i as f32);
+        handles.push(body_with_mass(&mut world, def, mass, inertia));
     }
-    let xf = |rig: &Rig, h: BodyHandle| (rig.body(h).transform(), rig.body(h).a);
+    let xf = |world: &World, h: BodyHandle| (world.body(h).transform(), world.body(h).angle());
     let mid = |i: usize| 0.5 * (centres[i] + centres[i + 1]);
     let (h0, h1, h2, h3, h4) = (handles[0], handles[1], handles[2], handles[3], handles[4]);
     let mut defs: Vec<JointDef> = Vec::new();
-    let ((x0, _), (x1, a1)) = (xf(&rig, h0), xf(&rig, h1));
+    let ((x0, _), (x1, a1)) = (xf(&world, h0), xf(&world, h1));
     let mut soft = DistanceJointDef::initialize(
         h0,
         &x0,
@@ -136,40 +150,43 @@ fn free_chain(position_iterations_matter: bool) -> Rig {
     soft.frequency_hz = 5.0;
     soft.damping_ratio = 0.3;
     defs.push(soft.into());
-    let (x2, a2) = xf(&rig, h2);
+    let (x2, a2) = xf(&world, h2);
     let dir = (centres[2] - centres[1]).normalize();
     defs.push(PrismaticJointDef::initialize(h1, &x1, a1, h2, &x2, a2, mid(1), dir).into());
-    let (x3, a3) = xf(&rig, h3);
+    let (x3, a3) = xf(&world, h3);
     if position_iterations_matter {
         defs.push(RevoluteJointDef::initialize(h2, &x2, a2, h3, &x3, a3, mid(2)).into());
-        let (x4, a4) = xf(&rig, h4);
+        let (x4, a4) = xf(&world, h4);
         defs.push(WeldJointDef::initialize(h3, &x3, a3, h4, &x4, a4, mid(3)).into());
     } else {
         defs.push(DistanceJointDef::initialize(h2, &x2, h3, &x3, centres[2], centres[3]).into());
-        let (x4, _) = xf(&rig, h4);
+        let (x4, _) = xf(&world, h4);
         defs.push(
             DistanceJointDef::initialize(h3, &x3, h4, &x4, centres[3] + Vec2::Y * 0.1, centres[4])
                 .into(),
         );
     }
     for d in defs {
-        rig.add_joint(d);
+        joint(&mut world, d);
     }
-    rig
+    world
 }
 
 #[test]
 fn joint_impulses_conserve_linear_momentum() {
-    let mut rig = free_chain(true);
-    let p0 = rig.linear_momentum();
-    let scale: f32 = rig.bodies.iter().map(|b| b.mass() * b.v.length()).sum();
+    let mut world = free_chain(true);
+    let p0 = linear_momentum(&world);
+    let scale: f32 = world
+        .bodies()
+        .map(|h| world.body(h).mass() * world.body(h).linear_velocity().length())
+        .sum();
     for _ in 0..2000 {
-        rig.step(DT, 8, 3);
+        step(&mut world, DT, 8, 3);
     }
     // Every impulse is applied equal and opposite (−m_A⁻¹P, +m_B⁻¹P); the momentum changes
     // only by the rounding of m (m⁻¹ P): ~1e-7 relative per application, 2000 steps × 4
     // joints × 9 applications, random-walk ≈ 3e-5 of the momentum scale.
-    let drift = (rig.linear_momentum() - p0).length();
+    let drift = (linear_momentum(&world) - p0).length();
     assert!(
         drift < 3e-5 * scale,
         "linear momentum drifted by {drift} (scale {scale})"
@@ -181,17 +198,13 @@ fn velocity_impulses_conserve_angular_momentum_about_a_fixed_point() {
     // Distance and prismatic impulses act at one point on their line for both bodies, and
     // drifting positions (c += h v) leave Σ c × m v unchanged: without position correction
     // the angular momentum about the origin is conserved up to f32 rounding.
-    let mut rig = free_chain(false);
-    let l0 = rig.angular_momentum();
-    let scale: f32 = rig
-        .bodies
-        .iter()
-        .map(|b| b.inertia() * b.w.abs() + b.mass() * b.c.length() * b.v.length())
-        .sum();
+    let mut world = free_chain(false);
+    let l0 = angular_momentum(&world);
+    let scale = angular_momentum_scale(&world);
     for _ in 0..2000 {
-        rig.step(DT, 8, 0);
+        step(&mut world, DT, 8, 0);
     }
-    let drift = (rig.angular_momentum() - l0).abs();
+    let drift = (angular_momentum(&world) - l0).abs();
     // Same rounding budget as the linear momentum, on a scale of Σ(I|ω| + m|c||v|).
     assert!(
         drift < 3e-5 * scale,
@@ -204,17 +217,13 @@ fn position_correction_changes_angular_momentum_only_at_second_order() {
     // With position iterations, the correction moves centres (not velocities), which shifts
     // Σ c × m v by O(h² ω² r) per step: a truncation error of the method, not rounding. The
     // bound: |ΔL|/scale ≲ t h ω_max²/2 with ω_max = 2 rad/s, t = 2 s: 4e-3.
-    let mut rig = free_chain(true);
-    let l0 = rig.angular_momentum();
-    let scale: f32 = rig
-        .bodies
-        .iter()
-        .map(|b| b.inertia() * b.w.abs() + b.mass() * b.c.length() * b.v.length())
-        .sum();
+    let mut world = free_chain(true);
+    let l0 = angular_momentum(&world);
+    let scale = angular_momentum_scale(&world);
     for _ in 0..2000 {
-        rig.step(DT, 8, 3);
+        step(&mut world, DT, 8, 3);
     }
-    let drift = (rig.angular_momentum() - l0).abs();
+    let drift = (angular_momentum(&world) - l0).abs();
     assert!(
         drift < 4e-3 * scale,
         "angular momentum drifted by {drift} (scale {scale})"
@@ -226,31 +235,28 @@ fn warm_start_scales_impulses_by_the_dt_ratio() {
     // A hanging pendulum at rest: its joint impulse per step is m g h. Halving dt halves the
     // impulse needed; the warm start scaled by dt_ratio = 1/2 supplies exactly that, so the
     // first velocity iteration finds nothing left to do and the bob stays at rest.
-    let mut rig = Rig::new(Vec2::new(0.0, -10.0));
-    let ground = rig.add_body(RigBody::fixed(Vec2::ZERO));
-    let bob = rig.add_body(RigBody::dynamic(Vec2::new(0.0, -1.0), 2.0, 0.1));
+    let mut world = World::new(Vec2::new(0.0, -10.0));
+    let ground = fixed(&mut world, Vec2::ZERO);
+    let bob = dynamic(&mut world, Vec2::new(0.0, -1.0), 2.0, 0.1);
     let mut def = RevoluteJointDef::new(ground, bob);
     def.local_anchor_b = Vec2::new(0.0, 1.0);
-    rig.add_joint(def);
+    let j = joint(&mut world, def);
     for _ in 0..50 {
-        rig.step(DT, 1, 1);
+        step(&mut world, DT, 1, 1);
     }
-    let before = rig.joints[0].reaction_force(1.0 / DT);
-    rig.step(0.5 * DT, 1, 1);
-    let after = rig.joints[0].reaction_force(2.0 / DT);
+    let before = world.joint(j).reaction_force(1.0 / DT);
+    step(&mut world, 0.5 * DT, 1, 1);
+    let after = world.joint(j).reaction_force(2.0 / DT);
     // The reaction force (impulse / dt) is the weight in both cases, 20 N, to rounding.
     assert!(
         (before.y - 20.0).abs() < 1e-3 && (after.y - 20.0).abs() < 1e-3,
         "{before} {after}"
     );
-    assert!(
-        rig.body(bob).v.length() < 1e-6,
-        "bob moved: {}",
-        rig.body(bob).v
-    );
+    let v = world.body(bob).linear_velocity();
+    assert!(v.length() < 1e-6, "bob moved: {v}");
     // Without warm starting the impulse is rebuilt from zero each step; one velocity iteration
     // still solves the single point constraint exactly, so the result is the same force.
-    rig.warm_starting = false;
-    rig.step(DT, 1, 1);
-    assert!((rig.joints[0].reaction_force(1.0 / DT).y - 20.0).abs() < 1e-3);
+    world.set_warm_starting(false);
+    step(&mut world, DT, 1, 1);
+    assert!((world.joint(j).reaction_force(1.0 / DT).y - 20.0).abs() < 1e-3);
 }
