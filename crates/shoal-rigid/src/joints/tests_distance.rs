@@ -23,6 +23,9 @@ fn spring_world_with(
     with: impl FnOnce(&mut DistanceJointDef),
 ) -> (World, BodyHandle, BodyHandle, JointHandle) {
     let mut world = World::new(Vec2::ZERO);
+    // The oscillation is followed until it has decayed below rounding: no sleeping (see the
+    // module docs of `tests_support`).
+    world.set_allow_sleeping(false);
     let a = dynamic(&mut world, Vec2::ZERO, 1.0, 1.25e-5);
     let b = dynamic(&mut world, Vec2::new(2.5, 0.0), 1.0, 1.25e-5);
     let mut def = DistanceJointDef::new(a, b);
@@ -373,6 +376,8 @@ fn hanging_mass_stretches_the_spring_by_g_over_omega_squared() {
     // whatever the mass, and the joint carries the weight.
     for (hz, mass) in [(2.0f32, 3.0f32), (5.0, 0.2)] {
         let mut world = World::new(Vec2::new(0.0, -10.0));
+        // No sleeping: see the module docs of `tests_support`.
+        world.set_allow_sleeping(false);
         let ground = fixed(&mut world, Vec2::ZERO);
         let bob = dynamic(&mut world, Vec2::new(0.0, -1.0), mass, 0.01);
         let mut def = DistanceJointDef::new(ground, bob);

@@ -135,6 +135,8 @@ fn welded_bodies_in_free_fall_feel_no_joint() {
 fn equal_revolute_limits_lock_the_angle() {
     // Limits within 2 × 2° of each other are held as an equality, like a weld on the angle.
     let mut world = World::new(Vec2::new(0.0, -10.0));
+    // No sleeping: see the module docs of `tests_support`.
+    world.set_allow_sleeping(false);
     let ground = fixed(&mut world, Vec2::ZERO);
     let arm = dynamic(&mut world, Vec2::new(0.5, 0.0), 1.0, 1.0 / 12.0);
     let mut def = RevoluteJointDef::new(ground, arm);

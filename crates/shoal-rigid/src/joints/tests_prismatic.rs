@@ -116,6 +116,8 @@ fn translation_limits_stop_the_block_and_hold_it() {
         joint,
         axis,
     } = incline();
+    // No sleeping: see the module docs of `tests_support`.
+    world.set_allow_sleeping(false);
     {
         let j = world.joint_mut(joint).as_prismatic_mut().unwrap();
         j.enable_limit(true);

@@ -273,6 +273,8 @@ fn motor_never_exceeds_its_maximum_torque() {
 #[test]
 fn angle_limits_stop_the_swing_and_carry_the_load() {
     let (mut world, bob, j) = pendulum();
+    // No sleeping: see the module docs of `tests_support`.
+    world.set_allow_sleeping(false);
     let lower = -0.5;
     {
         let limited = world.joint_mut(j).as_revolute_mut().unwrap();

@@ -1,6 +1,12 @@
 //! Scene helpers for the joint tests, which all run on the real [`World`]: bodies of a given
 //! mass and inertia, joints from their definitions, the quantities the checks read, and the
 //! liquidfun reference traces.
+//!
+//! The World lets bodies sleep by default, as Box2D does: a body slower than the sleep
+//! tolerances for half a second stops being stepped, its velocity zeroed. Scenes whose checks
+//! follow a motion until it has settled, or look at the settled state, turn sleeping off
+//! (`World::set_allow_sleeping(false)`): asleep, the body would be frozen short of the state
+//! the check is about, and a per-step check on it would check nothing.
 
 use glam::Vec2;
 

@@ -39,6 +39,8 @@ fn cantilever(frequency_hz: f32, damping_ratio: f32) -> (World, BodyHandle, Join
 #[test]
 fn rigid_weld_holds_a_cantilever() {
     let (mut world, beam, j) = cantilever(0.0, 0.0);
+    // No sleeping: see the module docs of `tests_support`.
+    world.set_allow_sleeping(false);
     for _ in 0..2000 {
         step(&mut world, DT, 8, 3);
         let b = world.body(beam);
@@ -69,10 +71,9 @@ fn rigid_weld_holds_a_cantilever() {
 fn soft_weld_settles_at_the_static_deflection_of_its_angular_spring() {
     let (hz, zeta) = (4.0, 0.7);
     let (mut world, beam, j) = cantilever(hz, zeta);
-    // The balance is checked to 1e-3 N m, i.e. 2e-5 rad of a 52.6 N m/rad spring. With
-    // sleeping allowed the beam falls asleep after 0.5 s slower than Box2D's sleep
-    // tolerances and keeps the angle it had then (measured 6.3e-3 N m off balance): the
-    // settled state is the check, so the scene does not sleep.
+    // No sleeping (see the module docs of `tests_support`): the balance is checked to 1e-3
+    // N m, 2e-5 rad of the 52.6 N m/rad spring, and with sleeping allowed the beam falls
+    // asleep at an angle 6.3e-3 N m off balance (measured).
     world.set_allow_sleeping(false);
     for _ in 0..5000 {
         step(&mut world, DT, 8, 3);
