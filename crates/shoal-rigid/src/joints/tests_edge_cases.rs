@@ -56,13 +56,18 @@ fn joints_between_static_and_kinematic_bodies_stay_finite_and_idle() {
         .into(),
     ];
     let joints: Vec<_> = defs.into_iter().map(|d| joint(&mut world, d)).collect();
+    let created: Vec<String> = joints
+        .iter()
+        .map(|&h| format!("{:?}", world.joint(h)))
+        .collect();
     for _ in 0..5 {
         step(&mut world, DT, 8, 3);
     }
-    // The joints were in the solved island: their bodies' island was built and stepped.
-    assert!(world.body(b).is_awake());
-    for &h in &joints {
+    for (&h, created) in joints.iter().zip(&created) {
         let j = world.joint(h);
+        // The step reached the joint: its solver state (the bodies' island indices, lever
+        // arms, axes) was filled in, so the singular solves did run.
+        assert_ne!(&format!("{j:?}"), created, "joint never solved");
         let (f, t) = (j.reaction_force(1.0 / DT), j.reaction_torque(1.0 / DT));
         assert!(f.is_finite() && t.is_finite(), "{j:?}");
     }
