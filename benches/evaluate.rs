@@ -24,6 +24,7 @@ fn spec(seconds: f64) -> EvaluationSpec {
         step: Default::default(),
         fitness: Fitness::Speed,
         seed: 0,
+        walls: Default::default(),
     }
 }
 

@@ -40,6 +40,7 @@ fn main() {
             step: Default::default(),
             fitness: Fitness::Distance { direction: None },
             seed: args.seed,
+            walls: Default::default(),
         },
         optimiser: Optimiser::CmaEs {
             sigma: 0.2,

@@ -32,6 +32,7 @@ fn main() {
         step: Default::default(),
         fitness: Fitness::Chemotaxis(SourceDistance::Mean),
         seed: args.seed,
+        walls: Default::default(),
     };
     let def = RunDef {
         evaluation: evaluation.clone(),

@@ -27,6 +27,7 @@ fn main() {
         step: Default::default(),
         fitness: Fitness::Speed,
         seed: args.seed,
+        walls: Default::default(),
     };
     let def = RunDef {
         evaluation: evaluation.clone(),

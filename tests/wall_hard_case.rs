@@ -6,9 +6,12 @@
 //! modes. The rigid contact holds the front while the actuated sides push the rest off the
 //! wall: measured in the 8 m tank, the centroid leaves the wall at up to 6.6 m/s (0.14 s
 //! windows; up to 12.7 m/s mass-centre velocity), in `LiquidfunOrder` as in `Parallel`, and
-//! the fluid's share of the kick is about a hundredth (docs/liquidfun-differences.md, "The
-//! wall hard case"). The tests that state the wanted behaviour fail on the current code in
-//! both modes and are ignored until the model is changed; the two that pin the cause pass.
+//! the fluid's share of the kick is about a hundredth (docs/walls.md, "Why it
+//! happens"). Whatever stops the front node at the wall takes its stroke momentum, so no
+//! contact model removes the push-off; evaluations end a trial at the wall instead
+//! (`Walls::EndTrial`, tests/wall_trials.rs). The tests that state the behaviour the model lacks
+//! fail in both modes and are ignored (they print what they measure); the two that pin the
+//! cause pass.
 //! A force limit on the actuated sides (`EdgeSpring::max_force`) does not remove the kick: the
 //! actuators push off the wall with no more force than they use in open water (6.2 kN for the
 //! sync gait, up to 36.7 kN for the other gaits), so a limit that leaves open water untouched
@@ -264,7 +267,7 @@ fn dry_wall_kick(spec: &SwimmerSpec) -> (f32, f32) {
 }
 
 /// The dry wall kick against the actuator force limit: prints the peak mass-centre speed for
-/// a range of limits (the figures in docs/liquidfun-differences.md).
+/// a range of limits (the figures in docs/walls.md).
 #[test]
 #[ignore = "a scan that prints figures"]
 fn dry_wall_kick_against_the_force_limit() {

@@ -32,7 +32,7 @@ pub use open_water::{OpenWater, OpenWaterDef};
 pub use record::{read_trajectory, Recorder, Sample};
 pub use run::{run_recorded, RunSummary};
 pub use scenario::{EnvironmentDef, Scenario, ScenarioError, Start, Starts};
-pub use simulation::{Simulation, StepSettings};
+pub use simulation::{Simulation, StepSettings, WallContact};
 pub use swimmer::{Pose, Swimmer, SwimmerSpec, TriangleControl};
 pub use tank::{Tank, TankDef};
 pub use water::WaterDef;

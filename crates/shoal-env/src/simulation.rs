@@ -24,9 +24,21 @@ pub struct Simulation {
     rigid_substeps: u32,
     steps: u64,
     coupling: RigidCoupling,
-    /// The swimmer's bodies, listed once (they never change), for the per-step check.
+    /// The swimmer's bodies, listed once (they never change), sorted, for the per-step checks.
     swimmer_bodies: Vec<shoal_rigid::BodyHandle>,
     guard: Guard,
+    wall_contact: WallContact,
+}
+
+/// When the swimmer touched a body of the environment (a tank wall): the rigid contact that
+/// lets the paper's swimmer push off a wall far faster than it swims (docs/walls.md). Read it
+/// to end or discount a trial at the wall.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WallContact {
+    /// Simulated time of the first step that ended with a swimmer body touching a wall, s.
+    pub first: Option<f64>,
+    /// Steps that ended with a swimmer body touching a wall.
+    pub steps: u64,
 }
 
 impl Simulation {
@@ -63,7 +75,8 @@ impl Simulation {
                 "must be 1 with a particle fluid, and at least 1 without",
             ));
         }
-        let swimmer_bodies = swimmer.bodies();
+        let mut swimmer_bodies = swimmer.bodies();
+        swimmer_bodies.sort_unstable();
         let length = crate::cloud::swimmer_length(&world, &swimmer);
         let guard = Guard::new(&world, &swimmer, environment.as_ref(), settings.dt, length);
         Ok(Simulation {
@@ -77,6 +90,7 @@ impl Simulation {
             rigid_substeps,
             steps: 0,
             coupling: RigidCoupling::new(),
+            wall_contact: WallContact::default(),
         })
     }
 
@@ -165,6 +179,7 @@ impl Simulation {
             }
         }
         self.steps += 1;
+        self.note_wall_contact();
         self.check_stable()?;
         self.guard
             .check(self.time(), &self.world, self.environment.as_ref())
@@ -178,6 +193,21 @@ impl Simulation {
             }
             Ok(())
         })
+    }
+
+    /// Whether a swimmer body touches a body that is not the swimmer's (the walls: the
+    /// environment's bodies are the only others in the world).
+    fn note_wall_contact(&mut self) {
+        let own = |b| self.swimmer_bodies.binary_search(&b).is_ok();
+        if self.world.touching_pairs().any(|(a, b)| own(a) != own(b)) {
+            self.wall_contact.steps += 1;
+            self.wall_contact.first.get_or_insert(self.time());
+        }
+    }
+
+    /// When the swimmer has touched a wall so far.
+    pub fn wall_contact(&self) -> WallContact {
+        self.wall_contact
     }
 
     fn check_stable(&self) -> EnvResult<()> {

@@ -24,6 +24,12 @@ pub enum EvolveError {
     /// A scenario could not be made or read.
     #[error(transparent)]
     Scenario(#[from] shoal_env::ScenarioError),
+    /// The swimmer touched a wall under [`Walls::Fail`](crate::Walls::Fail).
+    #[error("the swimmer touched a wall at t = {time} s (walls: Fail)")]
+    WallContact {
+        /// Simulated time of the contact, s.
+        time: f64,
+    },
     /// A file could not be parsed.
     #[error("cannot parse {path}: {message}")]
     Parse {

@@ -30,6 +30,24 @@ fn default_duration() -> f64 {
     10.0
 }
 
+/// What a wall contact does to a trial. The paper's swimmer drives its nodes at tens of m/s
+/// against each other; when a wall stops its front, the actuated sides push the rest off the
+/// held front and the swimmer leaves the wall many times faster than it swims (up to 25 m/s
+/// for a 1.4 m/s gait, docs/walls.md). Speed gained that way is rigid-body mechanics of the
+/// model, not swimming, and an optimiser finds it first: by default a trial ends at the wall.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Walls {
+    /// The trial ends at the first wall contact: every measure is taken there, and the
+    /// swimmer counts as held at that point for the rest of the duration (its mean distance
+    /// to the source, its speed over the whole duration). Nothing after the contact scores.
+    #[default]
+    EndTrial,
+    /// A wall contact fails the evaluation ([`FAILED_FITNESS`]).
+    Fail,
+    /// Walls are part of the world: the whole run scores, push-offs included.
+    Allow,
+}
+
 /// How genomes are scored: the encoding, the world, the starts, the duration and the fitness.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -57,6 +75,9 @@ pub struct EvaluationSpec {
     /// Seed of the random starts (and the default of every genome's seed).
     #[serde(default)]
     pub seed: u64,
+    /// What a wall contact does (environments with walls: the tank, the mobile tank).
+    #[serde(default)]
+    pub walls: Walls,
 }
 
 /// How an evaluation ended.
@@ -251,7 +272,7 @@ fn run_swimmer(
     let mut out = Vec::with_capacity(scenario.run_count());
     for i in 0..scenario.run_count() {
         let mut sim = scenario.simulation(i)?;
-        out.push(run_one(&mut sim, steps, needs_work)?);
+        out.push(run_one(&mut sim, steps, needs_work, spec.walls)?);
     }
     Ok(out)
 }
@@ -287,8 +308,14 @@ fn actuated_springs(swimmer: &Swimmer) -> Vec<(JointHandle, BodyHandle, BodyHand
 
 /// Runs `steps` steps measuring the pose every step and, when asked, the actuator work:
 /// per step and actuated spring, `max(0, F_b · (Δx_b − Δx_a))`, with `F_b` the joint's
-/// reaction force on node `b` over the step and `Δx` the nodes' displacements over it.
-fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<Measures> {
+/// reaction force on node `b` over the step and `Δx` the nodes' displacements over it. A wall
+/// contact ends the run as `walls` says.
+fn run_one(
+    sim: &mut Simulation,
+    steps: u64,
+    needs_work: bool,
+    walls: Walls,
+) -> EvolveResult<Measures> {
     let start = sim.pose();
     let source = sim.source();
     let dt = sim.settings().dt;
@@ -315,9 +342,10 @@ fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<M
     let mut work = 0.0f64;
     let mut distance_sum = 0.0f64;
     let mut run = |sim: &mut Simulation| -> EvolveResult<()> {
-        for _ in 0..steps {
+        for taken in 1..=steps {
             sim.step()?;
-            distance_sum += sim.pose().center.distance(source) as f64;
+            let here = sim.pose().center.distance(source) as f64;
+            distance_sum += here;
             for (k, &(j, a, b)) in springs.iter().enumerate() {
                 let (pa, pb) = (
                     sim.world().body(a).position(),
@@ -327,6 +355,17 @@ fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<M
                 let dw = f.dot((pb - last[k].1) - (pa - last[k].0)) as f64;
                 work += dw.max(0.0);
                 last[k] = (pa, pb);
+            }
+            if let Some(time) = sim.wall_contact().first {
+                match walls {
+                    Walls::Allow => {}
+                    Walls::Fail => return Err(crate::error::EvolveError::WallContact { time }),
+                    Walls::EndTrial => {
+                        // Held where it touched for the rest of the duration.
+                        distance_sum += here * (steps - taken) as f64;
+                        return Ok(());
+                    }
+                }
             }
         }
         Ok(())
@@ -353,5 +392,6 @@ fn run_one(sim: &mut Simulation, steps: u64, needs_work: bool) -> EvolveResult<M
         actuator_work: work,
         mass,
         simulated_s: simulated,
+        wall_contact_s: sim.wall_contact().first,
     })
 }

@@ -67,8 +67,11 @@ pub struct Measures {
     pub actuator_work: f64,
     /// Mass of the swimmer, kg.
     pub mass: f64,
-    /// Simulated time, s.
+    /// Simulated time, s (the whole duration, also when the trial ended at a wall).
     pub simulated_s: f64,
+    /// Time of the swimmer's first contact with a wall, s (`None`: it never touched one).
+    #[serde(default)]
+    pub wall_contact_s: Option<f64>,
 }
 
 impl Measures {
@@ -154,6 +157,7 @@ mod tests {
             actuator_work: 100.0,
             mass: 4.0,
             simulated_s: 10.0,
+            wall_contact_s: None,
         };
         assert_eq!(Fitness::Distance { direction: None }.value(&m), 5.0);
         let along_y = Fitness::Distance {

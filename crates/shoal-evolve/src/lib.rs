@@ -22,7 +22,7 @@ pub use encoding::{
 pub use error::{EvolveError, EvolveResult};
 pub use evaluate::{
     evaluate, evaluate_batch, evaluate_batch_seeded, evaluate_swimmer, Evaluation, EvaluationSpec,
-    Status,
+    Status, Walls,
 };
 pub use fitness::{Fitness, Measures, SourceDistance, FAILED_FITNESS};
 pub use mu_lambda::MuLambda;

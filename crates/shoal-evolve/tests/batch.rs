@@ -28,6 +28,7 @@ fn spec() -> EvaluationSpec {
             (0.01, Fitness::CostOfTransport),
         ]),
         seed: 5,
+        walls: Default::default(),
     }
 }
 

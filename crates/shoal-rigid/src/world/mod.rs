@@ -198,6 +198,15 @@ impl World {
     pub fn contact_count(&self) -> usize {
         self.cm.contacts.len()
     }
+    /// The bodies of every touching contact, in world-list order: the cheap query (no
+    /// manifold is evaluated) for "is this body touching that one".
+    pub fn touching_pairs(&self) -> impl Iterator<Item = (BodyHandle, BodyHandle)> + '_ {
+        self.cm
+            .iter()
+            .filter(|(_, c)| c.touching)
+            .map(|(_, c)| (c.body_a, c.body_b))
+    }
+
     /// The contacts in world-list order (newest first), evaluated in the world frame.
     pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
         self.cm.iter().map(|(_, c)| {
