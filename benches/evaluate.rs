@@ -1,4 +1,4 @@
-//! Batch evaluation in the default reduced environment (the particle cloud): the cost of
+//! Batch evaluation in the default reduced environment (`OpenWater`): the cost of
 //! `evaluate_batch` on two genomes (one per core) against two bare `Simulation::run`s of the
 //! same swimmers on the same pool, and from it evaluations per hour of 30 s evaluations.
 //!
@@ -7,14 +7,14 @@
 //! does not change along a run in the cloud, which keeps its particle count constant).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use shoal::env::{EnvironmentDef, ParticleCloudDef, Start, Starts};
+use shoal::env::{EnvironmentDef, Start, Starts};
 use shoal::evolve::{evaluate_batch, Encoding, EvaluationSpec, Fitness, GaitEncoding};
 use std::time::Duration;
 
 fn spec(seconds: f64) -> EvaluationSpec {
     EvaluationSpec {
         encoding: Encoding::Gait(GaitEncoding::default()),
-        environment: EnvironmentDef::Cloud(ParticleCloudDef::default()),
+        environment: EnvironmentDef::reduced_default(),
         source: glam::Vec2::ZERO,
         starts: Starts::List(vec![Start {
             center: glam::Vec2::ZERO,

@@ -1,6 +1,6 @@
 //! Co-evolution of a body (its vertices placed in a box and triangulated, each edge's actuation
 //! and spring) and its oscillators (frequency, an amplitude and a phase per actuated edge) for
-//! forward swimming in the particle cloud, with CMA-ES. Genomes whose bodies are invalid score
+//! forward swimming in the default reduced environment (`OpenWater`), with CMA-ES. Genomes whose bodies are invalid score
 //! as failed (see `docs/evolution.md`).
 //!
 //! `cargo run --release --example evolve_body -- --generations 30 --population 12 --duration 5 --seed 1 --out out/evolve_body --vertices 5`
@@ -8,7 +8,7 @@
 #[path = "evolve/common.rs"]
 mod common;
 
-use shoal::env::{EnvironmentDef, ParticleCloudDef, Start, Starts};
+use shoal::env::{EnvironmentDef, Start, Starts};
 use shoal::evolve::{
     BodyEncoding, BodyOscillatorEncoding, Encoding, EvaluationSpec, Fitness, Optimiser, RunDef,
 };
@@ -30,7 +30,7 @@ fn main() {
     let def = RunDef {
         evaluation: EvaluationSpec {
             encoding,
-            environment: EnvironmentDef::Cloud(ParticleCloudDef::default()),
+            environment: EnvironmentDef::reduced_default(),
             source: glam::Vec2::ZERO,
             starts: Starts::List(vec![Start {
                 center: glam::Vec2::ZERO,

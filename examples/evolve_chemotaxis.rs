@@ -1,6 +1,6 @@
 //! A CTRNN controller for the paper's triangle (4 neurons; inputs: the two back-node sensors and
 //! a 14.32 Hz clock) evolved with CMA-ES to approach the gradient source from random starts in
-//! the particle cloud (fitness: minus the mean distance to the source), compared with the
+//! the default reduced environment (fitness: minus the mean distance to the source), compared with the
 //! paper's Swimmer B on the same starts.
 //!
 //! `cargo run --release --example evolve_chemotaxis -- --generations 30 --population 10 --duration 20 --seed 1 --out out/evolve_chemotaxis --starts 4`
@@ -8,7 +8,7 @@
 #[path = "evolve/common.rs"]
 mod common;
 
-use shoal::env::{EnvironmentDef, ParticleCloudDef, Starts, SwimmerSpec};
+use shoal::env::{EnvironmentDef, Starts, SwimmerSpec};
 use shoal::evolve::fitness::SourceDistance;
 use shoal::evolve::{CtrnnEncoding, Encoding, EvaluationSpec, Fitness, Optimiser, RunDef};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
@@ -19,7 +19,7 @@ fn main() {
     let starts: usize = args.get("starts", 4);
     let evaluation = EvaluationSpec {
         encoding: Encoding::Ctrnn(CtrnnEncoding::default()),
-        environment: EnvironmentDef::Cloud(ParticleCloudDef::default()),
+        environment: EnvironmentDef::reduced_default(),
         source: glam::Vec2::ZERO,
         // The paper's set-up: starts uniform in a 16 m square around the source, any heading.
         starts: Starts::Random {

@@ -1,5 +1,5 @@
 //! CMA-ES over the triangle's gait genes (frequency, stroke asymmetry, two amplitudes, two
-//! phases) for forward swimming in the particle cloud; the best gait against the paper's
+//! phases) for forward swimming in the default reduced environment; the best gait against the paper's
 //! hand-designed synchronous gait (0.5 m, in phase, 14.32 Hz sine), both re-measured in the
 //! 20 m tank, where a gait that only wins in the reduced environment would show as an artefact.
 //!
@@ -8,7 +8,7 @@
 #[path = "evolve/common.rs"]
 mod common;
 
-use shoal::env::{EnvironmentDef, ParticleCloudDef, Start, Starts, SwimmerSpec, TankDef};
+use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec, TankDef};
 use shoal::evolve::{Encoding, EvaluationSpec, Fitness, GaitEncoding, Optimiser, RunDef};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{EdgeDrive, Oscillators, Rhythm, SoftController, SoftSwimmerDef};
@@ -17,7 +17,7 @@ fn main() {
     let args = common::Args::parse("evolve_gait", 30, 10, 5.0);
     let evaluation = EvaluationSpec {
         encoding: Encoding::Gait(GaitEncoding::default()),
-        environment: EnvironmentDef::Cloud(ParticleCloudDef::default()),
+        environment: EnvironmentDef::reduced_default(),
         source: glam::Vec2::ZERO,
         starts: Starts::List(vec![Start {
             center: glam::Vec2::ZERO,
@@ -79,13 +79,13 @@ fn main() {
         "speed over {} s (m/s), net displacement / duration:",
         args.duration
     );
-    println!("{:<20} {:>12} {:>12}", "gait", "cloud", "20 m tank");
+    println!("{:<20} {:>12} {:>12}", "gait", "reduced", "20 m tank");
     for (name, c, t) in &rows {
         println!("{name:<20} {:>12.4} {:>12.4}", c.fitness, t.fitness);
     }
     let (_, ec, et) = &rows[0];
     let (_, pc, pt) = &rows[1];
     if ec.fitness > pc.fitness && et.fitness <= pt.fitness {
-        println!("the evolved gait wins only in the reduced environment: an artefact of the cloud");
+        println!("the evolved gait wins only in the reduced environment: an artefact of the reduced environment");
     }
 }

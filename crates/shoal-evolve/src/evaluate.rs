@@ -11,14 +11,14 @@ use glam::Vec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use shoal_env::{
-    EnvironmentDef, ParticleCloudDef, Scenario, Simulation, Start, Starts, StepSettings, Swimmer,
+    EnvironmentDef, Scenario, Simulation, Start, Starts, StepSettings, Swimmer,
     SwimmerSpec,
 };
 use shoal_rigid::{BodyHandle, JointHandle};
 use std::time::Instant;
 
 fn default_environment() -> EnvironmentDef {
-    EnvironmentDef::Cloud(ParticleCloudDef::default())
+    EnvironmentDef::reduced_default()
 }
 fn default_starts() -> Starts {
     Starts::List(vec![Start {
@@ -54,7 +54,8 @@ pub enum Walls {
 pub struct EvaluationSpec {
     /// How a genome becomes a swimmer.
     pub encoding: Encoding,
-    /// The water (the particle cloud, the paper's reduced environment, by default).
+    /// The water (by default the default reduced environment, `OpenWater`: measured to swim
+    /// like the 20 m tank at a fraction of its cost, docs/accuracy.md).
     #[serde(default = "default_environment")]
     pub environment: EnvironmentDef,
     /// Gradient source, m.
