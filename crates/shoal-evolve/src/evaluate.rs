@@ -11,8 +11,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use shoal_env::{
-    EnvironmentDef, Scenario, Simulation, Start, Starts, StepSettings, Swimmer,
-    SwimmerSpec,
+    EnvironmentDef, Scenario, Simulation, Start, Starts, StepSettings, Swimmer, SwimmerSpec,
 };
 use shoal_rigid::{BodyHandle, JointHandle};
 use std::time::Instant;
