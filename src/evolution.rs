@@ -1,5 +1,6 @@
 //! The `shoal evaluate` and `shoal evolve` commands: batch evaluation of a JSON-lines file of
-//! genomes for any external driver, and evolution runs from a RON file with a progress bar.
+//! genomes for any external driver, and evolution runs from a RON file with a progress bar and,
+//! at the end, a fitness curve and an animation of the best swimmer.
 
 use crate::evolve::{
     evaluate_batch_seeded, evolve, Checkpoint, Evaluation, EvaluationSpec, RunDef,
@@ -163,5 +164,69 @@ pub fn evolve_run(
         })
     })?;
     bar.finish_and_clear();
+    pool.install(|| write_figures(&state, out).map_err(|e| e.to_string()))?;
     Ok(state)
+}
+
+/// Fitness a generation's mean is plotted from: a mean dragged below the floor of finished
+/// runs by failed evaluations (`FAILED_FITNESS` = −1e9) would flatten the curve.
+const PLOTTED_FLOOR: f64 = -1.0e8;
+
+/// Writes `out/fitness.png` (best, median and mean fitness of every generation) and, when there
+/// is a best genome, `out/best/` (frames and `animation.gif` of its first start, the whole
+/// duration, ten frames a simulated second).
+pub fn write_figures(state: &Checkpoint, out: &Path) -> Result<(), Error> {
+    use crate::render::figures::{LineFigure, Series};
+    use crate::render::Rgba;
+    let column = |f: fn(&crate::evolve::GenerationRow) -> f64| -> Vec<(f64, f64)> {
+        state
+            .rows
+            .iter()
+            .map(|r| {
+                let v = f(r);
+                (
+                    r.generation as f64,
+                    if v > PLOTTED_FLOOR { v } else { f64::NAN },
+                )
+            })
+            .collect()
+    };
+    let figure = LineFigure {
+        title: Some("fitness (higher is better)".into()),
+        x_label: "generation".into(),
+        ..LineFigure::default()
+    };
+    let image = figure.draw(&[
+        Series {
+            label: "best".into(),
+            colour: Rgba::rgb(200, 30, 30),
+            points: column(|r| r.best),
+        },
+        Series {
+            label: "median".into(),
+            colour: Rgba::rgb(40, 70, 160),
+            points: column(|r| r.median),
+        },
+        Series {
+            label: "mean".into(),
+            colour: Rgba::rgb(120, 120, 120),
+            points: column(|r| r.mean),
+        },
+    ])?;
+    crate::render::save_png(&image, out.join("fitness.png"))?;
+    if let Some(scenario) = state.best_scenario() {
+        let dt = scenario.step.dt as f64;
+        let options = crate::frames::RenderOptions {
+            run: 0,
+            every: ((0.1 / dt).round() as u64).max(1),
+            from: 0.0,
+            to: scenario.duration,
+            view_m: 8.0,
+            pixels: (400, 400),
+            gif: true,
+            mp4: false,
+        };
+        crate::frames::render_scenario(&scenario, &out.join("best"), &options)?;
+    }
+    Ok(())
 }

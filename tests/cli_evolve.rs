@@ -95,6 +95,11 @@ fn a_killed_evolve_run_resumes_to_the_same_end() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert_eq!(generations_done(&whole), 6);
+    // The figures at the end: a fitness curve and an animation of the best swimmer.
+    for file in ["fitness.png", "best/animation.gif"] {
+        let len = std::fs::metadata(whole.join(file)).map_or(0, |m| m.len());
+        assert!(len > 1000, "{file}: {len} bytes");
+    }
 
     // Kill the second run once it has written a few generations.
     let mut child = evolve(&run, &cut).spawn().unwrap();

@@ -1,9 +1,11 @@
 //! The paper's figures, made from plain data (no physics types): trajectories of many runs
 //! (Figs. 10-13), particle traces coloured by speed (Fig. 14), and frames of one stroke side
-//! by side (Fig. 15), labelled scatter plots (cost against error), and finished images tiled into one (the 2 x 2 Fig. 14).
+//! by side (Fig. 15), labelled scatter plots (cost against error), line plots (fitness over generations), and finished images tiled into one (the 2 x 2 Fig. 14).
 
+mod axes;
 mod colour_bar;
 mod legend;
+mod lines;
 mod plot;
 mod quarters;
 mod scatter;
@@ -13,6 +15,7 @@ mod trajectories;
 
 pub use colour_bar::{colour_bar_room, ColourBar};
 pub use legend::legend;
+pub use lines::{LineFigure, Series};
 pub use quarters::{stance_frame, PanelFigure, StanceStyle};
 pub use scatter::{ScatterFigure, ScatterPoint};
 pub use tile::tile;

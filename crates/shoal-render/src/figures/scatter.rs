@@ -4,12 +4,12 @@
 use glam::Vec2;
 use tiny_skia::Pixmap;
 
+use super::axes::{self, PlotBox};
 use crate::colour::Rgba;
 use crate::error::{check_positive, RenderError};
 use crate::font::{self, Align};
 use crate::frame::LineStyle;
 use crate::raster;
-use crate::ticks;
 
 /// One point: its coordinates, a short label drawn beside it, and whether it is marked
 /// (filled in the mark colour and joined to the other marked points in order of x).
@@ -152,35 +152,16 @@ impl ScatterFigure {
                 .map(|d| (d as f64, format!("1e{d}")))
                 .collect()
         } else {
-            let step = ticks::nice_step((hi - lo) as f32, 6);
-            ticks::ticks(lo as f32, hi as f32, step)
-                .into_iter()
-                .map(|t| (t as f64, ticks::label(t, step)))
-                .collect()
+            axes::linear_ticks(lo, hi, 6)
         };
-        for (x, label) in &xticks {
-            let x = px(*x);
-            if let Some(g) = self.grid {
-                raster::rect(&mut img, x.round() - 0.5, top, 1.0, bottom - top, g);
-            }
-            font::draw_text(&mut img, label, x, bottom + 6.0, Align::Center, 1, ink);
-        }
-        let ystep = ticks::nice_step(ymax as f32, 4);
-        let th1 = font::text_height(1) as f32;
-        for t in ticks::ticks(0.0, ymax as f32, ystep) {
-            let y = py(t as f64);
-            raster::rect(&mut img, left - 5.0, y - 0.5, 5.0, 1.0, ink);
-            let label = ticks::label(t, ystep);
-            font::draw_text(
-                &mut img,
-                &label,
-                left - 8.0,
-                y - th1 / 2.0,
-                Align::Right,
-                1,
-                ink,
-            );
-        }
+        let b = PlotBox {
+            left,
+            right,
+            top,
+            bottom,
+        };
+        axes::x_ticks(&mut img, b, &xticks, px, self.grid, ink);
+        axes::y_ticks(&mut img, b, (0.0, ymax), 4, py, ink);
         let mut marked: Vec<&(usize, f64, f64)> =
             pts.iter().filter(|p| points[p.0].marked).collect();
         marked.sort_by(|a, b| a.1.total_cmp(&b.1));
