@@ -92,9 +92,11 @@ pub fn run(def: &RunDef, args: &Args) -> Checkpoint {
         );
     }
     println!(
-        "{} and {} written",
+        "{}, {}, {} and {} written",
         args.out.join("generations.csv").display(),
-        args.out.join("best.ron").display()
+        args.out.join("best.ron").display(),
+        args.out.join("fitness.png").display(),
+        args.out.join("best/animation.gif").display()
     );
     state
 }

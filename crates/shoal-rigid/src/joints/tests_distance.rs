@@ -457,3 +457,19 @@ fn an_unreached_force_limit_changes_no_bit() {
     assert_eq!(run(f32::INFINITY), run(200.0));
     assert_ne!(run(f32::INFINITY), run(100.0));
 }
+
+#[test]
+fn spring_runs_with_8_and_1_iterations_agree() {
+    // One soft row is solved exactly by its first Gauss–Seidel iteration, so extra iterations
+    // add only rounding-size impulses: separations agree to the reference's 9 digits.
+    for hz in [100.0, 10.0] {
+        let (mut w8, a8, b8) = trace_world(hz);
+        let (mut w1, a1, b1) = trace_world(hz);
+        for _ in 0..300 {
+            step(&mut w8, DT, 8, 3);
+            step(&mut w1, DT, 1, 1);
+            let (s8, s1) = (separation(&w8, a8, b8), separation(&w1, a1, b1));
+            assert!((s8 - s1).abs() <= 2.4e-7, "{hz} Hz: {s8} vs {s1}");
+        }
+    }
+}
