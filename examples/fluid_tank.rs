@@ -3,9 +3,12 @@
 //! with the same keys as the liquidfun harness.
 //!
 //! `cargo run --release --example fluid_tank -- --side 20 --groups 2 --warmup 200 --steps 2000 --threads 1 --mode fast`
+//!
+//! `--search-path avx512|avx2|sse2|portable` picks the contact search (default `auto`, the
+//! CPU's best); the `--hash` is the same on every path.
 
 use clap::{Parser, ValueEnum};
-use shoal_particles::{scenes, SolverMode};
+use shoal_particles::{scenes, SearchPath, SolverMode};
 use std::time::Instant;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -47,6 +50,10 @@ struct Args {
     /// that a faster build or another thread count gives bit-identical states).
     #[arg(long)]
     hash: bool,
+    /// Contact-search implementation: auto, avx512, avx2, sse2 or portable (a path this CPU
+    /// lacks is refused).
+    #[arg(long, default_value_t = SearchPath::Auto)]
+    search_path: SearchPath,
 }
 
 /// FNV-1a over the bits of the positions and velocities, in slot order.
@@ -70,6 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .build()?;
     let (mut system, mut bodies) = scenes::tank(args.side, args.groups, mode)?;
     system.set_keep_worker_awake(args.keep_worker_awake);
+    system.set_search_path(args.search_path)?;
     let dt = 0.001;
     let mut times = Vec::with_capacity(args.steps);
     let mut contacts = 0u64;
@@ -104,11 +112,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n = system.len();
     let steps = args.steps.max(1) as f64;
     eprintln!(
-        "side={} groups={} threads={} mode={:?} mean_body_contacts={:.1} mean_ms={:.4}",
+        "side={} groups={} threads={} mode={:?} search_path={} mean_body_contacts={:.1} mean_ms={:.4}",
         args.side,
         args.groups,
         args.threads,
         args.mode,
+        system.def().search_path.resolve(),
         body_contacts as f64 / steps,
         times.iter().sum::<f64>() / steps
     );

@@ -3,7 +3,7 @@
 
 use crate::error::{invalid, EnvResult};
 use serde::{Deserialize, Serialize};
-use shoal_particles::{SolverMode, TimeScaling};
+use shoal_particles::{SearchPath, SolverMode, TimeScaling};
 
 /// Largest accepted [`StepSettings::rigid_substeps`] (a 1 ms step cut to 1 µs).
 pub const MAX_RIGID_SUBSTEPS: u32 = 1000;
@@ -38,6 +38,10 @@ pub struct StepSettings {
     /// How the fluid's pressure, damping and velocity limit depend on the step (`PerStep`,
     /// liquidfun's; see [`shoal_particles::time_scaling`]).
     pub time_scaling: TimeScaling,
+    /// Implementation of the particle solver's contact search (`Auto`: the fastest this CPU
+    /// has). Every path gives the same results bit for bit, so this only matters for speed
+    /// and for testing a path; one this CPU lacks is refused.
+    pub particle_search_path: SearchPath,
 }
 
 impl Default for StepSettings {
@@ -50,6 +54,7 @@ impl Default for StepSettings {
             particle_iterations: 1,
             particle_mode: SolverMode::default(),
             time_scaling: TimeScaling::PerStep,
+            particle_search_path: SearchPath::Auto,
         }
     }
 }
@@ -92,6 +97,14 @@ impl StepSettings {
             ));
         }
         self.time_scaling.validate()?;
+        if !self.particle_search_path.is_supported() {
+            return Err(invalid(
+                "StepSettings.particle_search_path",
+                self.particle_search_path,
+                "this CPU lacks the instructions of this search path (Auto picks the fastest \
+                 one it has)",
+            ));
+        }
         Ok(())
     }
 

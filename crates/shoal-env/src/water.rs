@@ -57,6 +57,7 @@ impl WaterDef {
             iterations: step.particle_iterations,
             mode: step.particle_mode,
             time_scaling: step.time_scaling,
+            search_path: step.particle_search_path,
             ..ParticleSystemDef::default()
         }
     }

@@ -27,6 +27,26 @@ pub enum SolverMode {
     Parallel,
 }
 
+/// Which implementation of the particle–particle contact search runs. Every path finds the
+/// same contacts with the same weights, bit for bit (so results never depend on it); they
+/// differ only in speed and in the CPUs that can run them. The environment variable
+/// `SHOAL_SEARCH_PATH` (same names, lower case) overrides the setting of every system, for
+/// timing each path with unchanged programs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum SearchPath {
+    /// The fastest this CPU has: AVX-512, else AVX2, else SSE2 (x86_64), else `Portable`.
+    #[default]
+    Auto,
+    /// Sixteen candidates at a time (x86_64 with AVX-512F).
+    Avx512,
+    /// Eight candidates at a time (x86_64 with AVX2).
+    Avx2,
+    /// Four candidates at a time (every x86_64 CPU).
+    Sse2,
+    /// Scalar code without intrinsics, for any architecture.
+    Portable,
+}
+
 /// A particle system: water particles of one size and density (liquidfun's
 /// `b2ParticleSystemDef`, plain water only).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,6 +82,9 @@ pub struct ParticleSystemDef {
     /// rules (default), or the fluid of a reference step at any finer step (see
     /// [`crate::time_scaling`]).
     pub time_scaling: TimeScaling,
+    /// Implementation of the contact search (results are the same on every path); a path
+    /// this CPU lacks is refused.
+    pub search_path: SearchPath,
 }
 
 impl Default for ParticleSystemDef {
@@ -77,6 +100,7 @@ impl Default for ParticleSystemDef {
             mode: SolverMode::default(),
             keep_worker_awake: false,
             time_scaling: TimeScaling::PerStep,
+            search_path: SearchPath::Auto,
         }
     }
 }
@@ -99,7 +123,8 @@ impl ParticleSystemDef {
                 "must be 1 to 8 (liquidfun's clamp)",
             ));
         }
-        self.time_scaling.validate()
+        self.time_scaling.validate()?;
+        self.search_path.validate()
     }
 
     /// Particle diameter, m.

@@ -34,7 +34,13 @@ pub fn find_contacts_sorted(
     sorted.clear();
     sorted.extend(g.order.iter().map(|&(_, i)| positions[i as usize]));
     g.build_strips();
-    g.find_contacts(sorted, inv_d, diameter * diameter, false);
+    g.find_contacts(
+        sorted,
+        inv_d,
+        diameter * diameter,
+        false,
+        crate::SearchPath::Auto,
+    );
     g.contact_count()
 }
 

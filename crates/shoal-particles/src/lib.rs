@@ -53,7 +53,7 @@ pub mod system;
 pub mod time_scaling;
 
 pub use bodies::{FluidBodies, FluidBody, FluidBodyDesc, FluidFixture};
-pub use config::{ParticleSystemDef, SolverMode};
+pub use config::{ParticleSystemDef, SearchPath, SolverMode};
 pub use contact::Contact;
 pub use coupling::BodyContact;
 pub use error::{ParticleError, ParticleResult};

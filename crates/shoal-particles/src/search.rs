@@ -1,20 +1,162 @@
 //! liquidfun's `FindContacts` over the sorted keys of [`Grid`]: for each particle, the right
 //! neighbours in its row and the neighbours one row up between one diameter left and right,
-//! tested with `AddContact`'s exact float operations (four candidates at a time with SSE2).
+//! tested with `AddContact`'s exact float operations: sixteen candidates at a time with
+//! AVX-512, eight with AVX2, four with SSE2, or one by one in scalar code ([`SearchPath`]).
 
+use crate::config::SearchPath;
 use crate::contact::Contact;
+use crate::error::invalid;
 use crate::grid::{Grid, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
 use crate::math::inv_sqrt;
+use crate::ParticleResult;
 use glam::Vec2;
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 #[cfg(target_arch = "x86_64")]
+mod avx2;
+#[cfg(target_arch = "x86_64")]
 mod avx512;
+
+/// Environment variable that overrides every system's [`SearchPath`] (`auto`, `avx512`,
+/// `avx2`, `sse2` or `portable`): for timing each path with unchanged programs.
+pub const SEARCH_PATH_VAR: &str = "SHOAL_SEARCH_PATH";
+
+impl SearchPath {
+    /// Every path, `Auto` first.
+    pub const ALL: [SearchPath; 5] = [
+        SearchPath::Auto,
+        SearchPath::Avx512,
+        SearchPath::Avx2,
+        SearchPath::Sse2,
+        SearchPath::Portable,
+    ];
+
+    /// The name used by [`SEARCH_PATH_VAR`] and command-line flags.
+    pub fn name(self) -> &'static str {
+        match self {
+            SearchPath::Auto => "auto",
+            SearchPath::Avx512 => "avx512",
+            SearchPath::Avx2 => "avx2",
+            SearchPath::Sse2 => "sse2",
+            SearchPath::Portable => "portable",
+        }
+    }
+
+    /// Whether this CPU (and OS) can run the path; `Auto` and `Portable` always can.
+    pub fn is_supported(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            static CPU: OnceLock<(bool, bool)> = OnceLock::new();
+            let (avx512, avx2) = *CPU.get_or_init(|| {
+                (
+                    is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("popcnt"),
+                    is_x86_feature_detected!("avx2"),
+                )
+            });
+            match self {
+                SearchPath::Avx512 => avx512,
+                SearchPath::Avx2 => avx2,
+                SearchPath::Sse2 | SearchPath::Auto | SearchPath::Portable => true,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            matches!(self, SearchPath::Auto | SearchPath::Portable)
+        }
+    }
+
+    /// The fastest supported path: AVX-512, else AVX2, else SSE2 on x86_64; scalar elsewhere.
+    pub fn best() -> SearchPath {
+        [SearchPath::Avx512, SearchPath::Avx2, SearchPath::Sse2]
+            .into_iter()
+            .find(|p| p.is_supported())
+            .unwrap_or(SearchPath::Portable)
+    }
+
+    /// The path that runs for this setting: [`SEARCH_PATH_VAR`] if set, else the setting,
+    /// with `Auto` made [`SearchPath::best`]. Never `Auto`, and always supported (a setting
+    /// this CPU lacks is refused by [`SearchPath::validate`] when the system is made).
+    pub fn resolve(self) -> SearchPath {
+        let chosen = match env_override() {
+            Ok(Some(p)) => p,
+            _ => self,
+        };
+        if chosen == SearchPath::Auto || !chosen.is_supported() {
+            SearchPath::best()
+        } else {
+            chosen
+        }
+    }
+
+    /// Refuses a path this CPU lacks, and a malformed or unsupported [`SEARCH_PATH_VAR`].
+    pub fn validate(self) -> ParticleResult<()> {
+        if !self.is_supported() {
+            return Err(invalid(
+                "ParticleSystemDef.search_path",
+                self,
+                "this CPU lacks the instructions of this search path (SearchPath::Auto picks \
+                 the fastest one it has)",
+            ));
+        }
+        match env_override() {
+            Err(value) => Err(invalid(
+                "SHOAL_SEARCH_PATH",
+                value,
+                "must be auto, avx512, avx2, sse2 or portable",
+            )),
+            Ok(Some(p)) if !p.is_supported() => Err(invalid(
+                "SHOAL_SEARCH_PATH",
+                p.name(),
+                "this CPU lacks the instructions of this search path",
+            )),
+            Ok(_) => Ok(()),
+        }
+    }
+}
+
+impl std::str::FromStr for SearchPath {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<SearchPath, String> {
+        SearchPath::ALL
+            .into_iter()
+            .find(|p| p.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| {
+                format!("unknown search path {s:?}: auto, avx512, avx2, sse2 or portable")
+            })
+    }
+}
+
+impl std::fmt::Display for SearchPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// [`SEARCH_PATH_VAR`], read once: unset (`None`), a path, or the malformed value.
+fn env_override() -> Result<Option<SearchPath>, String> {
+    static VAR: OnceLock<Result<Option<SearchPath>, String>> = OnceLock::new();
+    VAR.get_or_init(|| match std::env::var(SEARCH_PATH_VAR) {
+        Err(std::env::VarError::NotPresent) => Ok(None),
+        Err(std::env::VarError::NotUnicode(v)) => Err(format!("{v:?}")),
+        Ok(v) => v.parse().map(Some).map_err(|_| v),
+    })
+    .clone()
+}
 
 impl Grid {
     /// liquidfun's `FindContacts` over every strip (in parallel if asked: each strip writes
     /// its own list, so the concatenated list is the same either way).
-    pub fn find_contacts(&mut self, pos: &[Vec2], inv_d: f32, sq_d: f32, parallel: bool) {
+    pub fn find_contacts(
+        &mut self,
+        pos: &[Vec2],
+        inv_d: f32,
+        sq_d: f32,
+        parallel: bool,
+        path: SearchPath,
+    ) {
+        let path = path.resolve();
         let strips = self.strip_count();
         let keys = &self.keys;
         let bounds = &self.strip_bounds;
@@ -29,7 +171,7 @@ impl Grid {
             out.clear();
             out.reserve(room);
             let rows = (bounds[s] as usize, bounds[s + 1] as usize);
-            find_range(&sorted, rows, out, &mut NoWeights);
+            find_range(path, &sorted, rows, out, &mut NoWeights);
         };
         let lists = &mut self.strip_contacts[..strips];
         if parallel {
@@ -56,6 +198,7 @@ impl Grid {
     #[allow(clippy::too_many_arguments)]
     pub fn find_contacts_weighted<A: Send>(
         &mut self,
+        path: SearchPath,
         pos: &[Vec2],
         inv_d: f32,
         sq_d: f32,
@@ -64,6 +207,7 @@ impl Grid {
         rows_done: impl Fn(&[f32], &mut [A]) + Sync,
         side: impl FnOnce(&[u64]) + Send,
     ) {
+        let path = path.resolve();
         let strips = self.strip_count();
         let keys = &self.keys;
         let bounds = &self.strip_bounds;
@@ -97,7 +241,7 @@ impl Grid {
                     end,
                     bottom_in_carry: last_row,
                 };
-                find_range(&sorted, (start, stop), out, &mut sink);
+                find_range(path, &sorted, (start, stop), out, &mut sink);
             }
             // Only the first row still waits for its carry (none comes into row 0).
             let from = if piece.strip == 0 {
@@ -220,9 +364,10 @@ impl WeightSink for JobWeights<'_> {
 /// Appends liquidfun's `AddContact` for `a` against candidates `first..end` of `pos`, without
 /// a data-dependent branch: each candidate is written past the end of the list and kept only if
 /// it passed (`q < d²`), so the list equals liquidfun's exactly.
+/// `SIMD`: four candidates at a time with SSE2 (x86_64 only), else one by one.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn add_contacts<S: WeightSink>(
+fn add_contacts<S: WeightSink, const SIMD: bool>(
     pa: Vec2,
     a: usize,
     pos: &[Vec2],
@@ -246,7 +391,7 @@ fn add_contacts<S: WeightSink>(
     let spare = out.spare_capacity_mut().as_mut_ptr();
     let mut j = first;
     #[cfg(target_arch = "x86_64")]
-    {
+    if SIMD {
         // SAFETY: SSE2 is part of the x86_64 baseline; loads stay inside `pos` (checked), and
         // stores stay inside the reserved spare capacity: at most `j - first + 4 <= count + 4`.
         unsafe {
@@ -375,22 +520,27 @@ mod simd4 {
 }
 
 /// `FindContacts` for particles `a` in `[start, end)`: right neighbours in the same row, then
-/// neighbours in the next row between one diameter left and right. On AVX-512 CPUs this is
-/// `avx512::find_range`, which gives the same lists and weights bit for bit.
+/// neighbours in the next row between one diameter left and right, on the resolved `path`
+/// (every path gives the same lists and weights bit for bit).
 #[inline(always)]
 fn find_range<S: WeightSink>(
+    path: SearchPath,
     sorted: &Sorted<'_>,
-    (start, end): (usize, usize),
+    rows: (usize, usize),
     out: &mut Vec<Contact>,
     sink: &mut S,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if avx512::enabled() {
-        // SAFETY: `enabled` checked that the CPU has AVX-512F.
-        unsafe { avx512::find_range(sorted, (start, end), out, sink) };
-        return;
+    debug_assert!(path != SearchPath::Auto && path.is_supported());
+    match path {
+        // SAFETY: `resolve` gave a path this CPU supports.
+        #[cfg(target_arch = "x86_64")]
+        SearchPath::Avx512 => unsafe { avx512::find_range(sorted, rows, out, sink) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        SearchPath::Avx2 => unsafe { avx2::find_range(sorted, rows, out, sink) },
+        SearchPath::Sse2 => find_range_lanes::<S, true>(sorted, rows, out, sink),
+        _ => find_range_lanes::<S, false>(sorted, rows, out, sink),
     }
-    find_range_portable(sorted, (start, end), out, sink);
 }
 
 /// The sorted particles a search reads: keys and positions by slot, the inverse diameter
@@ -411,8 +561,24 @@ impl Sorted<'_> {
     }
 }
 
-/// [`find_range`] on SSE2 (the x86_64 baseline) or scalar code.
-fn find_range_portable<S: WeightSink>(
+/// Moves `p` past the keys `<= bound` (`< bound` if `strict`). Two branch-free steps first,
+/// then a loop that rarely runs: predicted branches keep the pointers off the critical path,
+/// where a vector count (eight keys at once) made them a loop-carried chain (measured 10 %
+/// slower).
+#[inline(always)]
+fn count_up(keys: &[u64], mut p: usize, bound: u64, strict: bool) -> usize {
+    let pass = |k: u64| if strict { k < bound } else { k <= bound };
+    for _ in 0..2 {
+        p += keys.get(p).is_some_and(|&k| pass(k)) as usize;
+    }
+    while p < keys.len() && pass(keys[p]) {
+        p += 1;
+    }
+    p
+}
+
+/// [`find_range`] on SSE2 (`SIMD`, the x86_64 baseline) or scalar code.
+fn find_range_lanes<S: WeightSink, const SIMD: bool>(
     sorted: &Sorted<'_>,
     (start, end): (usize, usize),
     out: &mut Vec<Contact>,
@@ -445,7 +611,7 @@ fn find_range_portable<S: WeightSink>(
             right_end += 1;
         }
         let mut wa = sink.get(a);
-        add_contacts(
+        add_contacts::<S, SIMD>(
             pa,
             a,
             pos,
@@ -473,11 +639,148 @@ fn find_range_portable<S: WeightSink>(
         while bottom_end < n && keys[bottom_end] <= bottom_right {
             bottom_end += 1;
         }
-        add_contacts(
+        add_contacts::<S, SIMD>(
             pa, a, pos, c, bottom_end, inv_d, sq_d, out, sink, true, &mut wa,
         );
         if S::ON {
             sink.set(a, wa);
         }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::{find_range, JobWeights, NoWeights, SearchPath, Sorted};
+    use crate::contact::Contact;
+    use crate::grid::key_of_scaled;
+    use glam::Vec2;
+
+    /// A sorted cloud: `n` particles in a `side` × `side` square (in diameters) at `origin`,
+    /// with every seventh particle duplicated exactly and some placed exactly one diameter
+    /// from their predecessor.
+    fn cloud(n: usize, side: f32, origin: Vec2, seed: u64) -> (Vec<u64>, Vec<Vec2>) {
+        let mut state = seed;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut pts: Vec<Vec2> = Vec::with_capacity(n);
+        while pts.len() < n {
+            let p = origin + Vec2::new(uniform() * side, uniform() * side);
+            pts.push(p);
+            match pts.len() % 7 {
+                0 => pts.push(p),
+                3 => pts.push(p + Vec2::new(1.0, 0.0)),
+                _ => {}
+            }
+        }
+        pts.truncate(n);
+        let mut keyed: Vec<(u64, Vec2)> =
+            pts.iter().map(|p| (key_of_scaled(p.x, p.y), *p)).collect();
+        keyed.sort_by_key(|&(k, _)| k);
+        keyed.into_iter().unzip()
+    }
+
+    /// Row starts of sorted keys (the strips).
+    fn rows(keys: &[u64]) -> Vec<usize> {
+        let mut bounds = vec![0];
+        for i in 1..keys.len() {
+            if keys[i] >> 32 != keys[i - 1] >> 32 {
+                bounds.push(i);
+            }
+        }
+        bounds.push(keys.len());
+        bounds
+    }
+
+    fn bits(c: &Contact) -> [u32; 5] {
+        [
+            c.a,
+            c.b,
+            c.weight.to_bits(),
+            c.normal.x.to_bits(),
+            c.normal.y.to_bits(),
+        ]
+    }
+
+    /// The search on `path` against `reference`, row by row, with and without weights: the
+    /// contact lists, weights and carries must be equal bit for bit (every path must be a
+    /// drop-in replacement of every other). Positions are in diameters (inv_d = 1, d² = 1);
+    /// densities go from sparse (few candidates) to crowded (runs longer than sixteen), near
+    /// the origin and 40,000 d away.
+    pub(crate) fn compare_with(path: SearchPath, reference: SearchPath) {
+        let cases = [
+            (400, 20.0, Vec2::ZERO, 1),
+            (1500, 20.0, Vec2::ZERO, 2),
+            (3000, 12.0, Vec2::new(-5.0, 3.0), 3),
+            (900, 4.0, Vec2::ZERO, 4),
+            (1200, 16.0, Vec2::new(40_000.0, -40_000.0), 5),
+            (2500, 25.0, Vec2::new(0.3, -7.0), 6),
+            (37, 3.0, Vec2::ZERO, 7),
+        ];
+        for (n, side, origin, seed) in cases {
+            let (keys, pos) = cloud(n, side, origin, seed);
+            let bounds = rows(&keys);
+            let (mut fast, mut slow) = (Vec::new(), Vec::new());
+            let (mut w_fast, mut w_slow) = (vec![0f32; n], vec![0f32; n]);
+            let (mut carry_fast, mut carry_slow) = (vec![0f32; n], vec![0f32; n]);
+            for s in 0..bounds.len() - 1 {
+                let (start, end) = (bounds[s], bounds[s + 1]);
+                // Every third row sends its next-row weights to a carry, as a job's last row.
+                let in_carry = s % 3 == 2;
+                for (out, w, carry, p) in [
+                    (&mut fast, &mut w_fast, &mut carry_fast, path),
+                    (&mut slow, &mut w_slow, &mut carry_slow, reference),
+                ] {
+                    let mut plain = Vec::new();
+                    let mut sink = JobWeights {
+                        w: &mut w[..],
+                        off: 0,
+                        carry: &mut carry[end..],
+                        end,
+                        bottom_in_carry: in_carry,
+                    };
+                    let sorted = Sorted {
+                        keys: &keys,
+                        pos: &pos,
+                        inv_d: 1.0,
+                        sq_d: 1.0,
+                    };
+                    find_range(p, &sorted, (start, end), out, &mut sink);
+                    find_range(p, &sorted, (start, end), &mut plain, &mut NoWeights);
+                    let tail = &out[out.len() - plain.len()..];
+                    assert!(plain.iter().zip(tail).all(|(p, q)| bits(p) == bits(q)));
+                }
+            }
+            let case = format!("{path} against {reference}, case seed {seed}");
+            assert_eq!(fast.len(), slow.len(), "{case}");
+            for (i, (f, p)) in fast.iter().zip(&slow).enumerate() {
+                assert_eq!(bits(f), bits(p), "{case}, contact {i}");
+            }
+            let same =
+                |x: &[f32], y: &[f32]| x.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits());
+            assert!(same(&w_fast, &w_slow), "weights, {case}");
+            assert!(same(&carry_fast, &carry_slow), "carries, {case}");
+            assert!(!fast.is_empty(), "{case}");
+        }
+    }
+
+    #[test]
+    fn sse2_matches_the_scalar_search() {
+        compare_with(SearchPath::Sse2, SearchPath::Portable);
+    }
+
+    #[test]
+    fn auto_is_the_best_supported_path() {
+        let best = SearchPath::best();
+        assert!(best.is_supported() && best != SearchPath::Auto);
+        assert!(SearchPath::Portable.is_supported());
+        for p in SearchPath::ALL {
+            assert_eq!(p.name().parse::<SearchPath>(), Ok(p));
+            assert_eq!(p.validate().is_ok(), p.is_supported());
+        }
+        assert!("avx3".parse::<SearchPath>().is_err());
     }
 }

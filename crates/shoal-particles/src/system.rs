@@ -103,6 +103,14 @@ impl ParticleSystem {
         self.def.keep_worker_awake = on;
     }
 
+    /// Switches the contact-search implementation (results do not change; a path this CPU
+    /// lacks is refused).
+    pub fn set_search_path(&mut self, path: crate::SearchPath) -> ParticleResult<()> {
+        path.validate()?;
+        self.def.search_path = path;
+        Ok(())
+    }
+
     /// Number of particles, including ones destroyed since the last step.
     pub fn len(&self) -> usize {
         self.parts.len()

@@ -3,26 +3,14 @@
 //! packed left with `vpcompress` and written as whole `Contact` records by 64-byte stores. The
 //! float operations are the scalar `AddContact`'s, in the same order and without FMA, and the
 //! weights are summed in the same order, so the contact lists and weights are bit for bit those
-//! of the SSE2 path (`tests::matches_the_portable_search`).
+//! of the SSE2 and scalar paths (`tests::matches_the_sse2_and_scalar_search`).
 
-use super::{Sorted, WeightSink, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
+use super::{count_up, Sorted, WeightSink, BOTTOM_LEFT, BOTTOM_RIGHT, RIGHT};
 use crate::contact::Contact;
 use glam::Vec2;
 use std::arch::x86_64::*;
-use std::sync::OnceLock;
 
 const _: () = assert!(std::mem::size_of::<Contact>() == 20);
-
-/// Whether the search runs on AVX-512: the CPU (and the OS) support AVX-512F and POPCNT, and
-/// `SHOAL_NO_AVX512` is unset (it exists to time the portable path on the same machine).
-pub(crate) fn enabled() -> bool {
-    static ON: OnceLock<bool> = OnceLock::new();
-    *ON.get_or_init(|| {
-        std::env::var_os("SHOAL_NO_AVX512").is_none()
-            && is_x86_feature_detected!("avx512f")
-            && is_x86_feature_detected!("popcnt")
-    })
-}
 
 /// Lane `i` of output register `m` of a 16-record block is dword `16 m + i`, i.e. field
 /// `(16 m + i) % 5` of record `(16 m + i) / 5`; fields are `a, b, weight, normal.x, normal.y`.
@@ -71,7 +59,7 @@ const LAYOUT: Layout = {
 /// lanes), so the kept contacts come out in the portable order: right ones, then next-row ones.
 ///
 /// # Safety
-/// The CPU must support AVX-512F (see [`enabled`]).
+/// The CPU must support AVX-512F and POPCNT (see `super::SearchPath::is_supported`).
 #[target_feature(enable = "avx512f,popcnt")]
 pub(super) unsafe fn find_range<S: WeightSink>(
     sorted: &Sorted<'_>,
@@ -379,22 +367,6 @@ fn add_run<S: WeightSink>(
     }
 }
 
-/// Moves `p` past the keys `<= bound` (`< bound` if `strict`). Two branch-free steps first,
-/// then a loop that rarely runs: predicted branches keep the pointers off the critical path,
-/// where a vector count (eight keys at once) made them a loop-carried chain (measured 10 %
-/// slower).
-#[inline(always)]
-fn count_up(keys: &[u64], mut p: usize, bound: u64, strict: bool) -> usize {
-    let pass = |k: u64| if strict { k < bound } else { k <= bound };
-    for _ in 0..2 {
-        p += keys.get(p).is_some_and(|&k| pass(k)) as usize;
-    }
-    while p < keys.len() && pass(keys[p]) {
-        p += 1;
-    }
-    p
-}
-
 /// Broadcast constants of a search.
 struct Consts {
     inv_d: __m512,
@@ -437,132 +409,16 @@ unsafe fn store_records(dst: *mut i32, a_lanes: __m512i, packed: &[__m512i; 4], 
 
 #[cfg(test)]
 mod tests {
-    use super::super::{find_range_portable, JobWeights, NoWeights, Sorted};
-    use crate::contact::Contact;
-    use crate::grid::key_of_scaled;
-    use glam::Vec2;
-
-    /// A sorted cloud: `n` particles in a `side` × `side` square (in diameters) at `origin`,
-    /// with every `twin_every`-th particle duplicated exactly and some placed exactly one
-    /// diameter from their predecessor.
-    fn cloud(n: usize, side: f32, origin: Vec2, seed: u64) -> (Vec<u64>, Vec<Vec2>) {
-        let mut state = seed;
-        let mut uniform = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 40) as f32 / (1u64 << 24) as f32
-        };
-        let mut pts: Vec<Vec2> = Vec::with_capacity(n);
-        while pts.len() < n {
-            let p = origin + Vec2::new(uniform() * side, uniform() * side);
-            pts.push(p);
-            match pts.len() % 7 {
-                0 => pts.push(p),
-                3 => pts.push(p + Vec2::new(1.0, 0.0)),
-                _ => {}
-            }
-        }
-        pts.truncate(n);
-        let mut keyed: Vec<(u64, Vec2)> =
-            pts.iter().map(|p| (key_of_scaled(p.x, p.y), *p)).collect();
-        keyed.sort_by_key(|&(k, _)| k);
-        keyed.into_iter().unzip()
-    }
-
-    /// Row starts of sorted keys (the strips).
-    fn rows(keys: &[u64]) -> Vec<usize> {
-        let mut bounds = vec![0];
-        for i in 1..keys.len() {
-            if keys[i] >> 32 != keys[i - 1] >> 32 {
-                bounds.push(i);
-            }
-        }
-        bounds.push(keys.len());
-        bounds
-    }
-
-    fn bits(c: &Contact) -> [u32; 5] {
-        [
-            c.a,
-            c.b,
-            c.weight.to_bits(),
-            c.normal.x.to_bits(),
-            c.normal.y.to_bits(),
-        ]
-    }
+    use super::super::tests::compare_with;
+    use super::super::SearchPath;
 
     #[test]
-    fn matches_the_portable_search() {
-        if !(is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("popcnt")) {
+    fn matches_the_sse2_and_scalar_search() {
+        if !SearchPath::Avx512.is_supported() {
             eprintln!("skipped: this CPU has no AVX-512F");
             return;
         }
-        // Positions are in diameters (inv_d = 1, d² = 1). Densities from sparse (few
-        // candidates) to crowded (runs longer than sixteen), near the origin and 40,000 d
-        // away; the comparison is exact (bits), since the path must be a drop-in replacement.
-        let cases = [
-            (400, 20.0, Vec2::ZERO, 1),
-            (1500, 20.0, Vec2::ZERO, 2),
-            (3000, 12.0, Vec2::new(-5.0, 3.0), 3),
-            (900, 4.0, Vec2::ZERO, 4),
-            (1200, 16.0, Vec2::new(40_000.0, -40_000.0), 5),
-        ];
-        for (n, side, origin, seed) in cases {
-            let (keys, pos) = cloud(n, side, origin, seed);
-            let bounds = rows(&keys);
-            let (mut fast, mut portable) = (Vec::new(), Vec::new());
-            let (mut w_fast, mut w_portable) = (vec![0f32; n], vec![0f32; n]);
-            let (mut carry_fast, mut carry_portable) = (vec![0f32; n], vec![0f32; n]);
-            for s in 0..bounds.len() - 1 {
-                let (start, end) = (bounds[s], bounds[s + 1]);
-                // Every third row sends its next-row weights to a carry, as a job's last row.
-                let in_carry = s % 3 == 2;
-                for (out, w, carry, avx) in [
-                    (&mut fast, &mut w_fast, &mut carry_fast, true),
-                    (&mut portable, &mut w_portable, &mut carry_portable, false),
-                ] {
-                    let mut plain = Vec::new();
-                    let mut sink = JobWeights {
-                        w: &mut w[..],
-                        off: 0,
-                        carry: &mut carry[end..],
-                        end,
-                        bottom_in_carry: in_carry,
-                    };
-                    let sorted = Sorted {
-                        keys: &keys,
-                        pos: &pos,
-                        inv_d: 1.0,
-                        sq_d: 1.0,
-                    };
-                    let rows = (start, end);
-                    if avx {
-                        // SAFETY: AVX-512F was detected above.
-                        unsafe {
-                            super::find_range(&sorted, rows, out, &mut sink);
-                            super::find_range(&sorted, rows, &mut plain, &mut NoWeights);
-                        }
-                    } else {
-                        find_range_portable(&sorted, rows, out, &mut sink);
-                        find_range_portable(&sorted, rows, &mut plain, &mut NoWeights);
-                    }
-                    let tail = &out[out.len() - plain.len()..];
-                    assert!(plain.iter().zip(tail).all(|(p, q)| bits(p) == bits(q)));
-                }
-            }
-            assert_eq!(fast.len(), portable.len(), "case seed {seed}");
-            for (i, (f, p)) in fast.iter().zip(&portable).enumerate() {
-                assert_eq!(bits(f), bits(p), "case seed {seed}, contact {i}");
-            }
-            let same =
-                |x: &[f32], y: &[f32]| x.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits());
-            assert!(same(&w_fast, &w_portable), "weights, case seed {seed}");
-            assert!(
-                same(&carry_fast, &carry_portable),
-                "carries, case seed {seed}"
-            );
-            assert!(!fast.is_empty());
-        }
+        compare_with(SearchPath::Avx512, SearchPath::Sse2);
+        compare_with(SearchPath::Avx512, SearchPath::Portable);
     }
 }

@@ -58,8 +58,9 @@ impl ParticleSystem {
             h.iter_mut().zip(w).for_each(|(h, &w)| *h = pressure_of(w));
         };
         let (w, h) = (&mut parts.weight, &mut parts.pressure);
+        let path = self.def.search_path;
         self.grid
-            .find_contacts_weighted(pos, inv_d, sq_d, w, h, rows_done, alongside);
+            .find_contacts_weighted(path, pos, inv_d, sq_d, w, h, rows_done, alongside);
         self.lap(&mut clock, |t| &mut t.contacts);
 
         // 3. The body contacts' weights.

@@ -26,8 +26,9 @@ impl ParticleSystem {
         }
         self.lap(&mut clock, |t| &mut t.sort);
         let pos = &self.parts.pos;
+        let path = self.def.search_path;
         self.grid
-            .find_contacts(pos, k.inv_diameter, k.squared_diameter, false);
+            .find_contacts(pos, k.inv_diameter, k.squared_diameter, false, path);
         // `UpdateBodyContacts`.
         let hint = self.bounds_hint.take();
         let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
