@@ -78,13 +78,13 @@ pub struct ParticleSystemDef {
     /// turn it on only with the cores to yourself, and measure (`fluid_tank
     /// --keep-worker-awake true` against `false`, paired with `tools/side-by-side.sh`).
     pub keep_worker_awake: bool,
+    /// Implementation of the contact search (results are the same on every path); a path
+    /// this CPU lacks is refused.
+    pub search_path: SearchPath,
     /// How pressure, damping and the velocity limit depend on the step: liquidfun's per-step
     /// rules (default), or the fluid of a reference step at any finer step (see
     /// [`crate::time_scaling`]).
     pub time_scaling: TimeScaling,
-    /// Implementation of the contact search (results are the same on every path); a path
-    /// this CPU lacks is refused.
-    pub search_path: SearchPath,
 }
 
 impl Default for ParticleSystemDef {
@@ -99,8 +99,8 @@ impl Default for ParticleSystemDef {
             iterations: 1,
             mode: SolverMode::default(),
             keep_worker_awake: false,
-            time_scaling: TimeScaling::PerStep,
             search_path: SearchPath::Auto,
+            time_scaling: TimeScaling::PerStep,
         }
     }
 }
