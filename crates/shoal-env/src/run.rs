@@ -47,7 +47,11 @@ pub fn run_recorded(
     observe: impl FnMut(u64, &Simulation) + Send,
 ) -> EnvResult<RunSummary> {
     // The whole run on one of rayon's workers: the fluid's parallel regions then never hand
-    // work across threads just to start (see `shoal_particles::on_worker`).
+    // work across threads just to start (see `shoal_particles::on_worker`). A serial run
+    // needs no worker.
+    if sim.runs_serially() {
+        return run_in_pool(sim, steps, recorder, observe);
+    }
     shoal_particles::on_worker(|| run_in_pool(sim, steps, recorder, observe))
 }
 

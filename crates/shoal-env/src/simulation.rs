@@ -154,7 +154,16 @@ impl Simulation {
     pub fn step(&mut self) -> EnvResult<()> {
         // One entry into rayon's pool per step instead of one per parallel region of the
         // fluid; `run` enters once for all its steps.
+        if self.runs_serially() {
+            return self.step_in_pool();
+        }
         shoal_particles::on_worker(|| self.step_in_pool())
+    }
+
+    /// True when a step needs no thread of rayon's pool: no fluid, or one small enough to step
+    /// serially ([`ParticleSystem::runs_serially`](shoal_particles::ParticleSystem::runs_serially)).
+    pub fn runs_serially(&self) -> bool {
+        self.environment.fluid().is_none_or(|f| f.runs_serially())
     }
 
     fn step_in_pool(&mut self) -> EnvResult<()> {
@@ -187,6 +196,12 @@ impl Simulation {
 
     /// Runs `steps` steps.
     pub fn run(&mut self, steps: u64) -> EnvResult<()> {
+        if self.runs_serially() {
+            for _ in 0..steps {
+                self.step_in_pool()?;
+            }
+            return Ok(());
+        }
         shoal_particles::on_worker(|| {
             for _ in 0..steps {
                 self.step_in_pool()?;

@@ -74,7 +74,7 @@ pub(crate) fn with_awake_worker_if<R: Send>(on: bool, step: impl FnOnce() -> R +
 pub(crate) fn with_awake_worker<R: Send>(step: impl FnOnce() -> R + Send) -> R {
     let _stepping = Stepping;
     let alone = STEPPING.fetch_add(1, Ordering::AcqRel) == 0;
-    let threads = rayon::current_num_threads();
+    let threads = crate::pool::threads();
     if !alone || threads < 2 {
         return step();
     }
@@ -195,6 +195,9 @@ where
     RA: Send,
     RB: Send,
 {
+    if crate::pool::serial() {
+        return (a(), b());
+    }
     if !PAIRED.get() {
         return rayon::join(a, b);
     }

@@ -93,7 +93,7 @@ pub(crate) fn update_body_contacts(
             }
         });
     };
-    if parallel {
+    if parallel && !crate::pool::serial() {
         scratch[..nf].par_iter_mut().enumerate().for_each(work);
     } else {
         scratch[..nf].iter_mut().enumerate().for_each(work);

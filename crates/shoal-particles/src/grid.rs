@@ -302,6 +302,12 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
     if v.len() <= 2 * SORT_CHUNK {
         return nearly_sorted_insertion(v);
     }
+    if crate::pool::serial() {
+        let chunks_ok = v
+            .chunks_mut(SORT_CHUNK)
+            .fold(true, |ok, c| nearly_sorted_insertion(c) && ok);
+        return chunks_ok && join_sorted_chunks(v, SORT_CHUNK);
+    }
     let chunks_ok = v
         .par_chunks_mut(SORT_CHUNK)
         .map(nearly_sorted_insertion)
@@ -384,19 +390,24 @@ fn merge_into(v: &mut Vec<(u64, u32)>, extra: &[(u64, u32)], scratch: &mut Vec<(
 /// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
 /// chunks of it, in parallel; false if some chunk gave up.
 fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
+    let chunk = |(c, (o, p)): (usize, (&mut [(u64, u32)], &[Vec2]))| {
+        for (j, (slot, q)) in o.iter_mut().zip(p).enumerate() {
+            *slot = (
+                key_of_scaled(inv_d * q.x, inv_d * q.y),
+                (c * SORT_CHUNK + j) as u32,
+            );
+        }
+        nearly_sorted_insertion(o)
+    };
+    if crate::pool::serial() {
+        let chunks = order.chunks_mut(SORT_CHUNK).zip(pos.chunks(SORT_CHUNK));
+        return chunks.enumerate().fold(true, |ok, c| chunk(c) && ok);
+    }
     order
         .par_chunks_mut(SORT_CHUNK)
         .zip(pos.par_chunks(SORT_CHUNK))
         .enumerate()
-        .map(|(c, (o, p))| {
-            for (j, (slot, q)) in o.iter_mut().zip(p).enumerate() {
-                *slot = (
-                    key_of_scaled(inv_d * q.x, inv_d * q.y),
-                    (c * SORT_CHUNK + j) as u32,
-                );
-            }
-            nearly_sorted_insertion(o)
-        })
+        .map(chunk)
         .reduce(|| true, |a, b| a && b)
 }
 

@@ -58,7 +58,7 @@ pub use contact::Contact;
 pub use coupling::BodyContact;
 pub use error::{ParticleError, ParticleResult};
 pub use group::{GroupId, ParticleGroupDef};
-pub use pool::on_worker;
+pub use pool::{on_worker, SERIAL_BELOW};
 pub use rigid_coupling::{step_coupled, CoupledStepError, RigidCoupling};
 pub use storage::ParticleHandle;
 pub use system::{ParticleSystem, StageTimes, NO_GROUP};

@@ -38,7 +38,12 @@ impl RigidCoupling {
             self.epoch = 1;
         }
         let reach = 2.0 * system.def().diameter();
-        let query = particle_bounds(system.positions()).expanded(reach);
+        // The last step's swept box holds every particle, and saves a serial pass over them;
+        // a larger box adds only fixtures beyond the particles' reach, which change nothing.
+        let query = system
+            .bounds_hint()
+            .unwrap_or_else(|| particle_bounds(system.positions()))
+            .expanded(reach);
         let (bodies, slots, epoch) = (&mut self.bodies, &mut self.slots, self.epoch);
         world.query_aabb(&query, |fh| {
             let fixture = world.fixture(fh);

@@ -174,7 +174,7 @@ impl Grid {
             find_range(path, &sorted, rows, out, &mut NoWeights);
         };
         let lists = &mut self.strip_contacts[..strips];
-        if parallel {
+        if parallel && !crate::pool::serial() {
             lists.par_iter_mut().enumerate().for_each(work);
         } else {
             lists.iter_mut().enumerate().for_each(work);

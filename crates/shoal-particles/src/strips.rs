@@ -24,7 +24,7 @@ impl Cut {
     /// lanes for the damping) where that still leaves two narrow jobs per thread at the end of
     /// a phase, so that the threads end it together; all wide on one thread.
     pub fn for_strips(strips: usize) -> Cut {
-        let threads = rayon::current_num_threads();
+        let threads = crate::pool::threads();
         let wide = if threads == 1 {
             strips.div_ceil(2 * MAX_STREAMS)
         } else {

@@ -337,6 +337,22 @@ impl ParticleSystem {
         }
     }
 
+    /// A box holding every particle if one is known without a pass over them (the last fast
+    /// step's swept box, grown by a diameter and by the particles created since).
+    pub(crate) fn bounds_hint(&self) -> Option<Aabb> {
+        self.bounds_hint
+    }
+
+    /// Whether the next step runs on the calling thread without rayon: in `LiquidfunOrder`
+    /// mode (always sequential), with fewer than [`SERIAL_BELOW`](crate::SERIAL_BELOW)
+    /// particles, or on a one-thread pool. A serial step neither enters rayon's pool nor forks,
+    /// and gives the results of any other thread count, bit for bit.
+    pub fn runs_serially(&self) -> bool {
+        self.def.mode == SolverMode::LiquidfunOrder
+            || self.parts.len() < crate::SERIAL_BELOW
+            || rayon::current_num_threads() == 1
+    }
+
     /// Particle–body contacts of the last step.
     pub fn body_contacts(&self) -> &[BodyContact] {
         &self.body_contacts
@@ -381,6 +397,13 @@ impl ParticleSystem {
                     }
                 }
             }
+            SolverMode::Parallel if self.runs_serially() => crate::pool::serially(|| {
+                for iteration in 0..self.def.iterations {
+                    if !self.fast_substep(&k, bodies, iteration == 0) {
+                        break;
+                    }
+                }
+            }),
             SolverMode::Parallel => {
                 let awake = self.def.keep_worker_awake;
                 crate::pool::on_worker(|| {
