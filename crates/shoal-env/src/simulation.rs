@@ -147,10 +147,11 @@ impl Simulation {
     /// against the bodies as they stand, its impulses going into body velocities; the rigid
     /// solve.
     ///
-    /// Called from outside rayon's pool, each call enters the pool once (a thread hand-off,
-    /// costly beside a small cloud's step). For many
-    /// steps use [`run`](Self::run) or [`run_recorded`](crate::run_recorded), which enter
-    /// it once for all of them, or call `step` from inside `pool.install`.
+    /// A small fluid (under [`shoal_particles::SERIAL_BELOW`] particles) or none steps on the
+    /// calling thread. A larger one, called from outside rayon's pool, enters the pool once
+    /// per call (a thread hand-off): for many steps use [`run`](Self::run) or
+    /// [`run_recorded`](crate::run_recorded), which enter it once for all of them, or call
+    /// `step` from inside `pool.install`.
     pub fn step(&mut self) -> EnvResult<()> {
         // One entry into rayon's pool per step instead of one per parallel region of the
         // fluid; `run` enters once for all its steps.

@@ -121,7 +121,7 @@ impl Grid {
                 .extend(pos.iter().enumerate().filter(live).map(key));
             if !par_nearly_sorted(&mut self.order) {
                 // (key, old slot) pairs are unique, so every sort gives the same order.
-                self.order.par_sort_unstable();
+                sort_pairs(&mut self.order);
             }
             return;
         }
@@ -129,7 +129,7 @@ impl Grid {
         self.order.resize(pos.len(), (0, 0));
         let chunks_ok = par_keys_nearly_sorted(&mut self.order, pos, inv_d);
         if !(chunks_ok && join_sorted_chunks(&mut self.order, SORT_CHUNK)) {
-            self.order.par_sort_unstable();
+            sort_pairs(&mut self.order);
         }
     }
 
@@ -293,6 +293,16 @@ pub(crate) fn keys_in_box(
     }
 }
 
+/// Sorts unique `(key, slot)` pairs (any sort gives the same order): in parallel unless the
+/// step is serial.
+fn sort_pairs(v: &mut [(u64, u32)]) {
+    if crate::pool::serial() {
+        v.sort_unstable();
+    } else {
+        v.par_sort_unstable();
+    }
+}
+
 /// Slots per chunk of the parallel nearly-sorted sorts.
 const SORT_CHUNK: usize = 4096;
 
@@ -303,9 +313,10 @@ fn par_nearly_sorted(v: &mut [(u64, u32)]) -> bool {
         return nearly_sorted_insertion(v);
     }
     if crate::pool::serial() {
-        let chunks_ok = v
-            .chunks_mut(SORT_CHUNK)
-            .fold(true, |ok, c| nearly_sorted_insertion(c) && ok);
+        let mut chunks_ok = true;
+        for c in v.chunks_mut(SORT_CHUNK) {
+            chunks_ok &= nearly_sorted_insertion(c);
+        }
         return chunks_ok && join_sorted_chunks(v, SORT_CHUNK);
     }
     let chunks_ok = v
@@ -387,10 +398,13 @@ fn merge_into(v: &mut Vec<(u64, u32)>, extra: &[(u64, u32)], scratch: &mut Vec<(
     std::mem::swap(v, scratch);
 }
 
+/// Job `c` of [`par_keys_nearly_sorted`]: its chunk of `order` and of the positions.
+type KeyChunk<'a> = (usize, (&'a mut [(u64, u32)], &'a [Vec2]));
+
 /// Fills `order` (as long as `pos`) with `(key, slot)` pairs and insertion-sorts fixed
 /// chunks of it, in parallel; false if some chunk gave up.
 fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) -> bool {
-    let chunk = |(c, (o, p)): (usize, (&mut [(u64, u32)], &[Vec2]))| {
+    let chunk = |(c, (o, p)): KeyChunk<'_>| {
         for (j, (slot, q)) in o.iter_mut().zip(p).enumerate() {
             *slot = (
                 key_of_scaled(inv_d * q.x, inv_d * q.y),
@@ -400,8 +414,13 @@ fn par_keys_nearly_sorted(order: &mut [(u64, u32)], pos: &[Vec2], inv_d: f32) ->
         nearly_sorted_insertion(o)
     };
     if crate::pool::serial() {
+        // Every chunk, even after one gave up: each fills its keys.
+        let mut chunks_ok = true;
         let chunks = order.chunks_mut(SORT_CHUNK).zip(pos.chunks(SORT_CHUNK));
-        return chunks.enumerate().fold(true, |ok, c| chunk(c) && ok);
+        for c in chunks.enumerate() {
+            chunks_ok &= chunk(c);
+        }
+        return chunks_ok;
     }
     order
         .par_chunks_mut(SORT_CHUNK)

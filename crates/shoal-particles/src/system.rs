@@ -390,13 +390,13 @@ impl ParticleSystem {
         }
         bodies.prepare();
         match self.def.mode {
-            SolverMode::LiquidfunOrder => {
+            SolverMode::LiquidfunOrder => crate::pool::serially(|| {
                 for iteration in 0..self.def.iterations {
                     if !self.reference_substep(&k, bodies, iteration == 0) {
                         break;
                     }
                 }
-            }
+            }),
             SolverMode::Parallel if self.runs_serially() => crate::pool::serially(|| {
                 for iteration in 0..self.def.iterations {
                     if !self.fast_substep(&k, bodies, iteration == 0) {
