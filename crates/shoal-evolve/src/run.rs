@@ -8,7 +8,8 @@
 //! Files in the output folder: `checkpoint.json` (optimiser state, generator, best genome, the
 //! rows; written to a temporary file and renamed, so it is always whole), `generations.csv`
 //! (`generation,best,mean,median,worst,evaluations,wall_s`, higher fitness is better; failed
-//! evaluations count at [`crate::FAILED_FITNESS`]) and `best.ron` (a scenario of the best genome
+//! evaluations count at [`crate::FAILED_FITNESS`]), `failures.jsonl` (per generation with
+//! failures: how many, and the first few distinct reasons) and `best.ron` (a scenario of the best genome
 //! so far, runnable with `shoal run`).
 
 use crate::cmaes::CmaEs;
@@ -93,7 +94,16 @@ pub struct GenerationRow {
     pub evaluations: u64,
     /// Wall-clock time of the generation, s.
     pub wall_s: f64,
+    /// Evaluations of the generation that failed.
+    #[serde(default)]
+    pub failed: u64,
+    /// Why: the first few distinct reasons.
+    #[serde(default)]
+    pub reasons: Vec<String>,
 }
+
+/// Distinct failure reasons kept per generation.
+const REASONS_KEPT: usize = 3;
 
 /// Optimiser state.
 // One per run.
@@ -289,6 +299,16 @@ impl Checkpoint {
             0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
         };
         let evaluations = self.rows.last().map_or(0, |r| r.evaluations) + n as u64;
+        let mut reasons: Vec<String> = Vec::new();
+        let mut failed = 0;
+        for e in &evals {
+            if let crate::evaluate::Status::Failed { reason } = &e.status {
+                failed += 1;
+                if reasons.len() < REASONS_KEPT && !reasons.contains(reason) {
+                    reasons.push(reason.clone());
+                }
+            }
+        }
         self.rows.push(GenerationRow {
             generation: self.generation,
             best: sorted[0],
@@ -297,6 +317,8 @@ impl Checkpoint {
             worst: sorted[n - 1],
             evaluations,
             wall_s: clock.elapsed().as_secs_f64(),
+            failed,
+            reasons,
         });
         self.generation += 1;
     }
@@ -316,6 +338,17 @@ impl Checkpoint {
             ));
         }
         write_atomic(&dir.join("generations.csv"), csv.as_bytes())?;
+        let mut failures = String::new();
+        for r in self.rows.iter().filter(|r| r.failed > 0) {
+            let line = serde_json::json!({
+                "generation": r.generation,
+                "failed": r.failed,
+                "reasons": r.reasons,
+            });
+            failures.push_str(&line.to_string());
+            failures.push('\n');
+        }
+        write_atomic(&dir.join("failures.jsonl"), failures.as_bytes())?;
         if let Some(scenario) = self.best_scenario() {
             write_atomic(&dir.join("best.ron"), scenario.to_ron().as_bytes())?;
         }
