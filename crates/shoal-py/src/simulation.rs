@@ -67,10 +67,11 @@ impl Simulation {
     }
 }
 
-/// (vertex a, vertex b) of every spring, and the node bodies, of a soft swimmer.
-fn edges_and_nodes(
-    sim: &shoal_env::Simulation,
-) -> Option<(Vec<(usize, usize)>, &[shoal_rigid::BodyHandle])> {
+/// (vertex a, vertex b) of every spring, and the node bodies.
+type Springs<'a> = (Vec<(usize, usize)>, &'a [shoal_rigid::BodyHandle]);
+
+/// The springs of a triangle or soft body (none for the jet).
+fn edges_and_nodes(sim: &shoal_env::Simulation) -> Option<Springs<'_>> {
     match sim.swimmer() {
         Swimmer::Triangle { swimmer, .. } => Some((
             swimmer.def.edges.iter().map(|e| (e.a, e.b)).collect(),
