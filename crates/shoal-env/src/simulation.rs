@@ -4,10 +4,11 @@ use crate::environment::Environment;
 use crate::error::{invalid, EnvError, EnvResult};
 use crate::guard::Guard;
 use crate::record::Sample;
-use crate::swimmer::{Pose, Swimmer, SwimmerSpec};
+use crate::swimmer::{Pose, Swimmer, SwimmerSpec, TriangleControl};
 use glam::Vec2;
 use shoal_particles::rigid_coupling::{step_coupled, CoupledStepError, RigidCoupling};
 use shoal_rigid::World;
+use shoal_swimmers::{SideDrive, SoftController};
 
 pub use crate::settings::StepSettings;
 
@@ -242,6 +243,81 @@ impl Simulation {
         Ok(())
     }
 
+    /// Replaces the stroke of an open-loop swimmer between steps: `(amplitude m, phase rad)`
+    /// per actuated edge, for a triangle under `OpenLoop` control (left side, right side) or a
+    /// soft body driven by `Oscillators` (edge order). For agents that choose the stroke as
+    /// they go (the Python Gymnasium environment); the pacemaker keeps its time, so a new
+    /// phase takes effect at once. Refused, naming the value, unless every value is finite,
+    /// each amplitude is at least 0, and (triangle) the stroke leaves the triangle unfolded as
+    /// a scenario requires; other swimmers and controllers are refused.
+    pub fn set_drive(&mut self, drives: &[(f32, f32)]) -> EnvResult<()> {
+        for (i, &(a, p)) in drives.iter().enumerate() {
+            if !(a.is_finite() && p.is_finite() && a >= 0.0) {
+                return Err(invalid(
+                    "drive",
+                    (i, a, p),
+                    "(index, amplitude, phase) must be finite with amplitude >= 0",
+                ));
+            }
+        }
+        match &mut self.swimmer {
+            Swimmer::Triangle {
+                swimmer,
+                pacemaker,
+                control: control @ TriangleControl::OpenLoop(_),
+                ..
+            } => {
+                let &[(al, pl), (ar, pr)] = drives else {
+                    return Err(invalid(
+                        "drive",
+                        drives.len(),
+                        "must hold 2 (amplitude, phase) pairs for the triangle (left, right)",
+                    ));
+                };
+                // The built side, the scenario's `body.side`.
+                let side = swimmer.def.vertices[0].distance(swimmer.def.vertices[1]);
+                if 2.0 * (pacemaker.base_length - al.max(ar)) <= side {
+                    return Err(invalid(
+                        "drive",
+                        al.max(ar),
+                        "amplitude too large: the triangle would fold flat",
+                    ));
+                }
+                *control = TriangleControl::OpenLoop(SideDrive {
+                    amplitude_left: al,
+                    amplitude_right: ar,
+                    phase_left: pl,
+                    phase_right: pr,
+                });
+                Ok(())
+            }
+            Swimmer::SoftBody(s) => match &mut s.controller {
+                SoftController::Oscillators(o) if o.edges.len() == drives.len() => {
+                    for (e, &(a, p)) in o.edges.iter_mut().zip(drives) {
+                        e.amplitude = a;
+                        e.phase = p;
+                    }
+                    Ok(())
+                }
+                SoftController::Oscillators(o) => Err(invalid(
+                    "drive",
+                    (drives.len(), o.edges.len()),
+                    "(pairs given, actuated edges): must hold one pair per actuated edge",
+                )),
+                _ => Err(invalid(
+                    "drive",
+                    "soft body",
+                    "needs an Oscillators controller",
+                )),
+            },
+            _ => Err(invalid(
+                "drive",
+                "swimmer",
+                "only an open-loop triangle or a soft body with Oscillators takes a drive",
+            )),
+        }
+    }
+
     /// The runaway guard (its bounds and the largest fraction of each reached so far).
     pub fn guard(&self) -> &Guard {
         &self.guard
@@ -262,5 +338,53 @@ impl Simulation {
             drive,
             particles: self.environment.fluid().map_or(0, |f| f.live_count()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::no_fluid::NoFluid;
+    use shoal_swimmers::Chemotaxis;
+
+    fn triangle(control: TriangleControl) -> Simulation {
+        let spec = SwimmerSpec::Triangle {
+            body: Default::default(),
+            pacemaker: Default::default(),
+            control,
+        };
+        let settings = StepSettings::default();
+        Simulation::new(&spec, Vec2::ZERO, 0.0, Box::new(NoFluid), Vec2::ZERO, settings).unwrap()
+    }
+
+    #[test]
+    fn set_drive_changes_the_stroke_of_an_open_loop_triangle_only() {
+        let mut sim = triangle(TriangleControl::OpenLoop(SideDrive::default()));
+        sim.set_drive(&[(0.4, 0.5), (0.2, -1.0)]).unwrap();
+        sim.step().unwrap();
+        let (_, drive) = sim.swimmer().last_drive();
+        assert_eq!(
+            drive,
+            SideDrive {
+                amplitude_left: 0.4,
+                amplitude_right: 0.2,
+                phase_left: 0.5,
+                phase_right: -1.0
+            }
+        );
+        for bad in [
+            vec![(0.4, 0.5)],
+            vec![(f32::NAN, 0.0), (0.1, 0.0)],
+            vec![(-0.1, 0.0), (0.1, 0.0)],
+            vec![(1.0, 0.0), (0.1, 0.0)],
+        ] {
+            let e = sim.set_drive(&bad).unwrap_err().to_string();
+            assert!(e.contains("drive"), "{e}");
+        }
+        // A refused drive leaves the last good one in place.
+        sim.step().unwrap();
+        assert_eq!(sim.swimmer().last_drive().1.amplitude_left, 0.4);
+        let mut closed = triangle(TriangleControl::Chemotaxis(Chemotaxis::SwimmerB));
+        assert!(closed.set_drive(&[(0.4, 0.0), (0.4, 0.0)]).is_err());
     }
 }

@@ -7,8 +7,6 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shoal_evolve::{evaluate_batch_seeded, Evaluation, Measures, Status};
-use std::collections::BTreeMap;
-use std::sync::{Arc, Mutex};
 
 /// Names of the per-start measures, in the order of the last axis of `measures`.
 const MEASURES: [&str; 13] = [
@@ -49,24 +47,6 @@ fn measure_row(m: &Measures) -> [f64; 13] {
 #[pyfunction]
 pub fn measure_names() -> Vec<&'static str> {
     MEASURES.to_vec()
-}
-
-/// Pools by thread count, built once: starting threads on every call would be a cost per
-/// generation that the CLI pays only once per command.
-fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
-    static POOLS: Mutex<BTreeMap<usize, Arc<rayon::ThreadPool>>> = Mutex::new(BTreeMap::new());
-    let mut pools = POOLS.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some(p) = pools.get(&threads) {
-        return Ok(p.clone());
-    }
-    let p = Arc::new(
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| PyValueError::new_err(format!("threads = {threads}: {e}")))?,
-    );
-    pools.insert(threads, p.clone());
-    Ok(p)
 }
 
 /// `genomes`: `rows * cols` native float64 values, row-major; `seeds`: `rows` native uint64
@@ -113,15 +93,11 @@ pub fn evaluate_raw<'py>(
             )))
         }
     };
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads = 0: must be at least 1"));
-    }
-    let pool = threads.map(pool).transpose()?;
+    let pool = crate::pools::pool(threads)?;
     let spec = &spec.inner;
-    let evals: Vec<Evaluation> = py.detach(|| match &pool {
-        Some(pool) => pool.install(|| evaluate_batch_seeded(&genes, &seeds, spec)),
-        None => evaluate_batch_seeded(&genes, &seeds, spec),
-    });
+    // As `shoal evaluate`: the batch installed on a pool of the asked size.
+    let evals: Vec<Evaluation> =
+        py.detach(|| pool.install(|| evaluate_batch_seeded(&genes, &seeds, spec)));
     results(py, &evals, spec.starts.count())
 }
 

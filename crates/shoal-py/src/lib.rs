@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyTuple};
 
 mod evaluate;
+mod pools;
 mod scenario;
 mod simulation;
 mod spec;

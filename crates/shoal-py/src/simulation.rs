@@ -50,7 +50,11 @@ pub struct Simulation {
 
 impl Simulation {
     pub(crate) fn from_scenario(s: &shoal_env::Scenario, run: usize) -> PyResult<Simulation> {
-        let sim = s.simulation(run).map_err(crate::scenario::scenario_error)?;
+        // Building the water may run in parallel: on this process's pool too.
+        let pool = crate::pools::pool(None)?;
+        let sim = pool
+            .install(|| s.simulation(run))
+            .map_err(crate::scenario::scenario_error)?;
         Ok(Simulation {
             sim: Mutex::new(sim),
             record_interval_steps: s.record_interval_steps(),
@@ -101,8 +105,18 @@ impl Simulation {
     /// past a resource limit raises `SimulationError`; the simulation should then be dropped.
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let pool = crate::pools::pool(None)?;
         let sim = self.s_mut();
-        py.detach(|| sim.run(n)).map_err(sim_error)
+        py.detach(|| pool.install(|| sim.run(n))).map_err(sim_error)
+    }
+
+    /// Sets the stroke from now on: `[(amplitude m, phase rad), ...]` per actuated edge (an
+    /// open-loop triangle: left, right; a soft body with `Oscillators`: edge order). Bad values
+    /// raise `ValueError` naming them and leave the stroke as it was.
+    fn set_drive(&mut self, drives: Vec<(f32, f32)>) -> PyResult<()> {
+        self.s_mut()
+            .set_drive(&drives)
+            .map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// Simulated time, s.
@@ -274,9 +288,12 @@ impl Simulation {
         let mut recorder = Recorder::new(self.record_interval_steps)
             .and_then(|r| r.with_csv(&path))
             .map_err(sim_error)?;
+        let pool = crate::pools::pool(None)?;
         let sim = self.s_mut();
         let summary = py
-            .detach(|| shoal_env::run_recorded(sim, steps, &mut recorder, |_, _| {}))
+            .detach(|| {
+                pool.install(|| shoal_env::run_recorded(sim, steps, &mut recorder, |_, _| {}))
+            })
             .map_err(sim_error)?;
         let json = serde_json::to_string(&summary).map_err(sim_error)?;
         py.import("json")?.call_method1("loads", (json,))
@@ -303,8 +320,9 @@ impl Simulation {
             ..RenderStyle::default()
         };
         let frame = shoal::frames::frame_of(&self.s(), &[], &[]);
+        let pool = crate::pools::pool(None)?;
         let image = py
-            .detach(|| shoal_render::render(&frame, &camera, &style))
+            .detach(|| pool.install(|| shoal_render::render(&frame, &camera, &style)))
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         // The background is opaque, so the premultiplied RGBA is plain RGB plus alpha 255.
         let rgb: Vec<u8> = image

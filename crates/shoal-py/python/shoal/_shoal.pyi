@@ -122,6 +122,8 @@ class Simulation:
     def __init__(self, scenario: Scenario, run: int = 0) -> None: ...
     def step(self, n: int = 1) -> None:
         """``n`` steps of ``dt`` s (GIL released)."""
+    def set_drive(self, drives: List[Tuple[float, float]]) -> None:
+        """Stroke from now on: ``(amplitude m, phase rad)`` per actuated edge."""
     @property
     def time(self) -> float:
         """Simulated time, s."""
