@@ -49,6 +49,53 @@ pub fn measure_names() -> Vec<&'static str> {
     MEASURES.to_vec()
 }
 
+/// For measuring the boundary's cost: the seconds `evaluate_batch` takes on the pool for
+/// these genomes (spec seed), timed inside Rust around the same call `evaluate_raw` and
+/// `shoal evaluate` make, with no conversion on either side of it.
+#[pyfunction]
+#[pyo3(signature = (genomes, rows, cols, spec, threads = None))]
+pub fn rust_batch_seconds(
+    py: Python<'_>,
+    genomes: &[u8],
+    rows: usize,
+    cols: usize,
+    spec: &EvaluationSpec,
+    threads: Option<usize>,
+) -> PyResult<f64> {
+    let genes = decode_genomes(genomes, rows, cols)?;
+    let pool = crate::pools::pool(threads)?;
+    let spec = &spec.inner;
+    let seeds = vec![spec.seed; rows];
+    Ok(py.detach(|| {
+        let clock = std::time::Instant::now();
+        let evals = pool.install(|| evaluate_batch_seeded(&genes, &seeds, spec));
+        let s = clock.elapsed().as_secs_f64();
+        drop(evals);
+        s
+    }))
+}
+
+fn decode_genomes(genomes: &[u8], rows: usize, cols: usize) -> PyResult<Vec<Vec<f64>>> {
+    if rows.checked_mul(cols).and_then(|n| n.checked_mul(8)) != Some(genomes.len()) {
+        return Err(PyValueError::new_err(format!(
+            "genomes: {} bytes for a ({rows}, {cols}) float64 array",
+            genomes.len()
+        )));
+    }
+    Ok(if cols == 0 {
+        vec![Vec::new(); rows]
+    } else {
+        genomes
+            .chunks_exact(8 * cols)
+            .map(|row| {
+                row.chunks_exact(8)
+                    .map(|b| f64::from_ne_bytes(b.try_into().expect("8 bytes")))
+                    .collect()
+            })
+            .collect()
+    })
+}
+
 /// `genomes`: `rows * cols` native float64 values, row-major; `seeds`: `rows` native uint64
 /// values or None (the spec's seed for all). Returns a dict of arrays (see `shoal.Results`).
 #[pyfunction]
@@ -62,24 +109,7 @@ pub fn evaluate_raw<'py>(
     seeds: Option<&[u8]>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if rows.checked_mul(cols).and_then(|n| n.checked_mul(8)) != Some(genomes.len()) {
-        return Err(PyValueError::new_err(format!(
-            "genomes: {} bytes for a ({rows}, {cols}) float64 array",
-            genomes.len()
-        )));
-    }
-    let genes: Vec<Vec<f64>> = if cols == 0 {
-        vec![Vec::new(); rows]
-    } else {
-        genomes
-            .chunks_exact(8 * cols)
-            .map(|row| {
-                row.chunks_exact(8)
-                    .map(|b| f64::from_ne_bytes(b.try_into().expect("8 bytes")))
-                    .collect()
-            })
-            .collect()
-    };
+    let genes = decode_genomes(genomes, rows, cols)?;
     let seeds: Vec<u64> = match seeds {
         None => vec![spec.inner.seed; rows],
         Some(b) if b.len() == 8 * rows => b

@@ -84,5 +84,6 @@ fn _shoal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::Pose>()?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::measure_names, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate::rust_batch_seconds, m)?)?;
     Ok(())
 }

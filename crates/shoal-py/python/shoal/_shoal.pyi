@@ -179,3 +179,7 @@ def evaluate_raw(
     seeds: Optional[bytes] = None,
     threads: Optional[int] = None,
 ) -> Dict[str, Any]: ...
+def rust_batch_seconds(
+    genomes: bytes, rows: int, cols: int, spec: EvaluationSpec, threads: Optional[int] = None
+) -> float:
+    """Seconds of ``evaluate_batch`` alone, timed inside Rust (for overhead measurements)."""
