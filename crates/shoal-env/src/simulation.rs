@@ -354,7 +354,15 @@ mod tests {
             control,
         };
         let settings = StepSettings::default();
-        Simulation::new(&spec, Vec2::ZERO, 0.0, Box::new(NoFluid), Vec2::ZERO, settings).unwrap()
+        Simulation::new(
+            &spec,
+            Vec2::ZERO,
+            0.0,
+            Box::new(NoFluid),
+            Vec2::ZERO,
+            settings,
+        )
+        .unwrap()
     }
 
     #[test]
