@@ -263,6 +263,18 @@ def _csv(history: List[Dict[str, Any]]) -> str:
 # ---- the loop ----
 
 
+class Randn:
+    """pycma's normal sampler on a generator of its own (``randn(lam, n)``), so that the
+    optimiser's randomness is in its pickled state and nothing else in the process can draw
+    from it."""
+
+    def __init__(self, seed: int) -> None:
+        self.rng = np.random.Generator(np.random.PCG64(seed))
+
+    def __call__(self, *shape: int) -> np.ndarray:
+        return self.rng.standard_normal(shape)
+
+
 def evolve(
     run: Run,
     out: str,
@@ -289,7 +301,9 @@ def evolve(
         log(f"resuming after generation {state['generation'] - 1} from {ckpt_path}")
     else:
         x0 = (np.asarray(run.initial) - lo) / (hi - lo) if run.initial is not None else np.full(len(lo), 0.5)
-        opts = {"seed": run.seed + 1, "verbose": -9}  # pycma takes seed 0 as "from the clock"
+        # numpy's global generator too, for any draw of pycma's outside its sampler.
+        np.random.seed(run.seed)
+        opts = {"verbose": -9, "randn": Randn(run.seed)}
         if run.population is not None:
             opts["popsize"] = run.population
         es = cma.CMAEvolutionStrategy(list(x0), run.sigma, opts)
@@ -386,4 +400,7 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Run as `shoal.evolve`, not `__main__`, so that the checkpoint's classes unpickle anywhere.
+    from shoal.evolve import main as _main
+
+    sys.exit(_main())

@@ -1,0 +1,206 @@
+"""``shoal.distributed.RayEvaluator`` and ``python -m shoal.evolve`` on Ray: the same numbers as
+``shoal.evaluate``, a worker killed mid-generation and a driver killed between generations
+losing nothing."""
+
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import shoal
+from shoal import evolve as ev_mod
+from shoal.distributed import RayEvaluator
+
+ray = pytest.importorskip("ray", reason="Ray is not installed (pip install ray): the Ray tests cannot run")
+
+# A tiny gait problem in drag: a generation of 12 genomes takes about a second on 2 cores.
+RUN_RON = """// a tiny gait problem
+(
+    evaluation: (
+        encoding: Gait(amplitude: (0.0, 0.7)),
+        environment: Drag(density: 1.0),
+        starts: Random(count: 2, side: 16.0),
+        duration: 1.5,
+        fitness: Forward,
+        seed: 7,
+    ),
+    optimiser: CmaEs(sigma: 0.3, population: Some(12)),
+    generations: 4,
+    seed: 3,
+    resample_starts: true,
+)
+"""
+
+# Each test bounded (pytest-timeout); the fixtures stop every Ray process even then.
+pytestmark = pytest.mark.timeout(240)
+
+SPEC = """(
+    encoding: Gait(amplitude: (0.0, 0.7)),
+    environment: Drag(density: 1.0),
+    starts: Random(count: 2, side: 16.0),
+    duration: 1.0,
+    fitness: Forward,
+    seed: 7,
+)"""
+
+
+def same(a: shoal.Results, b: shoal.Results) -> None:
+    """Bit-identical results (every record field but the wall time)."""
+    assert a.fitness.tobytes() == b.fitness.tobytes()
+    assert a.failed.tolist() == b.failed.tolist() and a.reasons == b.reasons
+    assert a.seeds.tobytes() == b.seeds.tobytes()
+    assert a.per_start.tobytes() == b.per_start.tobytes()
+    assert a.measures.tobytes() == b.measures.tobytes()
+    ra, rb = a.records(), b.records()
+    for x in ra + rb:
+        x.pop("wall_s")
+    assert ra == rb
+
+
+def test_local_ray_gives_the_results_of_evaluate(local_ray):
+    spec = shoal.EvaluationSpec.from_ron(SPEC)
+    rng = np.random.default_rng(5)
+    g = rng.uniform(spec.lower, spec.upper, size=(11, spec.genome_length))
+    g[4, 1] = np.nan  # an invalid genome: flagged, the generation goes on
+    seeds = rng.integers(0, 2**63, size=11, dtype=np.uint64)
+    plain = shoal.evaluate(g, spec, seeds=seeds)
+    with RayEvaluator(actors=2, chunks_per_actor=3) as ev:
+        r = ev.evaluate(g, spec, seeds=seeds)
+        assert ev.stats["chunks"] == 6 and ev.stats["reruns"] == 0
+        same(r, plain)
+        assert r.failed[4] and "finite" in r.reasons[4] and r.fitness[4] == shoal.FAILED_FITNESS
+        # The spec's own seed for every genome, as shoal.evaluate without seeds.
+        same(ev(g[:3], spec), shoal.evaluate(g[:3], spec))
+        # The spec was built once per actor, not once per chunk.
+        assert sum(ray.get(a.ping.remote())["loaded"] for a in ev.actors) <= 2
+        with pytest.raises(ValueError, match="shape"):
+            ev.evaluate(g[0], spec)
+
+
+def _alive_worker_pids():
+    """Pids of the evaluator's live actors, from the GCS actor table (Ray's state; the
+    ``ray.util.state`` API needs the dashboard, which is off here)."""
+    table = ray._private.state.actors()
+    return [
+        a["Pid"] for a in table.values() if a["ActorClassName"].endswith("_Worker") and a["State"] == "ALIVE"
+    ]
+
+
+def test_a_worker_killed_mid_generation_loses_nothing(cluster, tmp_path):
+    run_file = tmp_path / "run.ron"
+    run_file.write_text(RUN_RON)
+    run = ev_mod.load_run(str(run_file))
+    # The reference: no cluster, no kill.
+    ref = ev_mod.evolve(run, str(tmp_path / "plain"), log=lambda s: None)
+
+    killed = []
+    stats = []
+
+    def kill_soon():
+        time.sleep(0.3)  # well inside a generation of about a second
+        pids = _alive_worker_pids()
+        assert len(pids) == 2, pids
+        os.kill(pids[0], signal.SIGKILL)
+        killed.append(pids[0])
+
+    threads = []
+
+    def on_generation(k):
+        if k == 1:
+            t = threading.Thread(target=kill_soon)
+            t.start()
+            threads.append(t)
+
+    with RayEvaluator(actors=2, chunks_per_actor=3) as ev:
+        assert ev.stats == {}
+
+        def evaluator(g, spec, seeds=None):
+            r = ev.evaluate(g, spec, seeds=seeds)
+            stats.append(dict(ev.stats))
+            return r
+
+        got = ev_mod.evolve(run, str(tmp_path / "ray"), evaluator, log=lambda s: None, on_generation=on_generation)
+        for t in threads:
+            t.join()
+        assert killed, "no worker was killed"
+        # The chunk(s) of the killed process were re-run, in that generation only.
+        assert stats[1]["reruns"] >= 1, stats
+        assert all(s["reruns"] == 0 for i, s in enumerate(stats) if i != 1), stats
+        # Ray restarted the actor: two live workers again, one of them a new process.
+        pids = _alive_worker_pids()
+        assert len(pids) == 2 and killed[0] not in pids
+    assert got["history"] == ref["history"]
+    assert got["best"] == ref["best"]
+    assert got["es"].mean.tobytes() == ref["es"].mean.tobytes()
+    assert got["es"].sigma == ref["es"].sigma
+    assert (tmp_path / "ray" / "generations.csv").read_text() == (tmp_path / "plain" / "generations.csv").read_text()
+
+
+def test_a_driver_killed_after_a_generation_resumes_to_the_same_end(cluster, tmp_path):
+    run_file = tmp_path / "run.ron"
+    run_file.write_text(RUN_RON)
+    # Uninterrupted, without Ray.
+    plain = tmp_path / "plain"
+    ev_mod.evolve(ev_mod.load_run(str(run_file)), str(plain), log=lambda s: None)
+
+    out = tmp_path / "ray"
+    cmd = [sys.executable, "-m", "shoal.evolve", str(run_file), "--ray", cluster.address, "--out", str(out)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        for line in p.stdout:
+            if line.startswith("generation 1 "):
+                break
+        else:
+            raise AssertionError(f"the driver ended before generation 1 (exit {p.wait()})")
+        p.send_signal(signal.SIGKILL)  # in generation 2, or writing its files
+        p.wait(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    with open(out / "checkpoint.pkl", "rb") as f:
+        k = pickle.load(f)["generation"]
+    assert 2 <= k < 4, k  # it stopped part way, after generation 1
+    again = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert f"resuming after generation {k - 1}" in again.stdout
+    assert (out / "generations.csv").read_text() == (plain / "generations.csv").read_text()
+    assert (out / "best.json").read_text() == (plain / "best.json").read_text()
+    with open(out / "checkpoint.pkl", "rb") as f:
+        a = pickle.load(f)
+    with open(plain / "checkpoint.pkl", "rb") as f:
+        b = pickle.load(f)
+    assert a["generation"] == b["generation"] == 4
+    assert a["es"].mean.tobytes() == b["es"].mean.tobytes()
+    assert a["es"].sm.C.tobytes() == b["es"].sm.C.tobytes()
+    # The optimiser's own generator is where the uninterrupted one's is.
+    assert a["es"].opts["randn"].rng.bit_generator.state == b["es"].opts["randn"].rng.bit_generator.state
+
+
+def test_a_checkpoint_of_another_run_is_refused(tmp_path):
+    run_file = tmp_path / "run.ron"
+    run_file.write_text(RUN_RON.replace("generations: 4", "generations: 1"))
+    ev_mod.evolve(ev_mod.load_run(str(run_file)), str(tmp_path / "o"), log=lambda s: None)
+    run_file.write_text(RUN_RON.replace("generations: 4", "generations: 1").replace("seed: 3", "seed: 4"))
+    with pytest.raises(ev_mod.RunError, match="another run"):
+        ev_mod.evolve(ev_mod.load_run(str(run_file)), str(tmp_path / "o"), log=lambda s: None)
+
+
+def test_run_files_ron_and_toml_agree(tmp_path):
+    (tmp_path / "run.ron").write_text(RUN_RON)
+    (tmp_path / "spec.ron").write_text(RUN_RON.split("evaluation: ")[1].split("    optimiser")[0].rstrip().rstrip(","))
+    (tmp_path / "run.toml").write_text(
+        'spec = "spec.ron"\nsigma = 0.3\npopulation = 12\ngenerations = 4\nseed = 3\nresample_starts = true\n'
+    )
+    a = ev_mod.load_run(str(tmp_path / "run.ron"))
+    b = ev_mod.load_run(str(tmp_path / "run.toml"))
+    assert a.digest() == b.digest()
+    (tmp_path / "bad.toml").write_text('spec = "spec.ron"\nsigma = -1.0\ngenerations = 4\n')
+    with pytest.raises(ev_mod.RunError, match="sigma"):
+        ev_mod.load_run(str(tmp_path / "bad.toml"))
