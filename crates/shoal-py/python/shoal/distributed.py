@@ -141,6 +141,8 @@ class RayEvaluator:
             are multiples of ``cpus_per_actor``.
         max_restarts: how often Ray restarts a dead actor (``-1``: always).
         resources: extra Ray actor options (e.g. ``{"memory": ...}``).
+        startup_timeout: seconds to wait for every actor to start (a cluster without the CPUs
+            asked for would otherwise wait for ever); ``TimeoutError`` past it.
 
     ``evaluate(genomes, spec, threads=None, seeds=None)``: as ``shoal.evaluate``; ``threads`` is
     accepted for the same call and ignored (each actor uses its ``cpus_per_actor``).
@@ -155,6 +157,7 @@ class RayEvaluator:
         chunks_per_actor: int = 2,
         max_restarts: int = -1,
         resources: Optional[Dict[str, Any]] = None,
+        startup_timeout: float = 300.0,
     ) -> None:
         import ray  # an ImportError names the missing package: pip install ray
 
@@ -185,7 +188,14 @@ class RayEvaluator:
         self._specs: Dict[str, Any] = {}  # digest -> object reference of the spec's JSON
         self.stats: Dict[str, Any] = {}
         # Every actor up before the first generation, so that its start is not counted there.
-        ray.get([a.ping.remote() for a in self._actors])
+        try:
+            ray.get([a.ping.remote() for a in self._actors], timeout=startup_timeout)
+        except ray.exceptions.GetTimeoutError:
+            self.shutdown()
+            raise TimeoutError(
+                f"{actors} actors of {cpus_per_actor} CPUs did not start within {startup_timeout} s:"
+                f" the cluster has {ray.cluster_resources().get('CPU', 0)} CPUs"
+            ) from None
 
     @property
     def actors(self) -> List[Any]:
