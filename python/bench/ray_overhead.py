@@ -11,6 +11,7 @@ optimiser's ask/tell for populations of 100 to 10,000, and the bytes crossing pe
 
 import argparse
 import json
+import math
 import os
 import pickle
 import statistics
@@ -20,8 +21,6 @@ os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
 
 import numpy as np  # noqa: E402
-
-import shoal  # noqa: E402
 
 SPEC = """(
     encoding: Gait(amplitude: (0.0, 0.7)),
@@ -47,13 +46,55 @@ def timed(f):
     return time.perf_counter() - t, r
 
 
+def model(m, eval_s, cores_per_node=32):
+    """Predicted efficiency (ideal time / predicted time) of one generation, from the measured
+    figures ``m`` (this script's JSON): see docs/distributed.md for the terms."""
+    # Fixed and per-chunk driver cost, from the near-free generations (Ray minus plain).
+    t1 = m["tiny_generation"]["P8_1x2"]
+    t2 = m["tiny_generation"]["P8_2x1"]
+    per_chunk = ((t2["ray_s"] - t2["plain_s"]) - (t1["ray_s"] - t1["plain_s"])) / (t2["chunks"] - t1["chunks"])
+    fixed = max(0.0, (t1["ray_s"] - t1["plain_s"]) - per_chunk * t1["chunks"])
+    ask = {int(k): v for k, v in m["ask_tell_s"].items()}
+    per_genome_opt = (ask[10000] - ask[100]) / 9900
+    opt0 = ask[100] - 100 * per_genome_opt
+    bytes_per_eval = m["bytes_per_evaluation"]["genome"] + m["bytes_per_evaluation"]["results_one_start"]
+    link = 125e6  # driver's link, bytes/s (1 Gbit/s)
+    checkpoint = 0.05  # s, the checkpoint's write and fsync (measured by python -m shoal.evolve)
+    rows = []
+    for n in (10, 100, 1000):
+        actors = max(1, n // cores_per_node) if n >= cores_per_node else 1
+        cpa = n // actors
+        for p in (100, 1000, 10000):
+            chunks = min(p, 2 * actors)
+            waves = math.ceil(p / n)
+            t = (
+                waves * eval_s
+                + fixed
+                + per_chunk * chunks
+                + opt0
+                + per_genome_opt * p
+                + p * bytes_per_eval / link
+                + checkpoint
+            )
+            rows.append({"cores": n, "population": p, "actors": actors, "cpus_per_actor": cpa, "efficiency": p * eval_s / n / t})
+    return {"per_chunk_s": per_chunk, "fixed_s": fixed, "opt_s": [opt0, per_genome_opt], "rows": rows}
+
+
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--model", metavar="JSON", help="print the model fitted to this output of the script, and stop")
+    ap.add_argument("--eval-s", type=float, default=22.0, help="cost of one evaluation for the model, s")
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--population", type=int, default=24)
     ap.add_argument("--duration", type=float, default=4.0)
     a = ap.parse_args()
+    if a.model:
+        with open(a.model) as f:
+            print(json.dumps(model(json.load(f), a.eval_s), indent=1))
+        return
     import ray
+
+    import shoal
     from shoal.distributed import RayEvaluator
 
     spec = shoal.EvaluationSpec.from_ron(SPEC.format(duration=a.duration))
