@@ -226,6 +226,30 @@ def test_a_driver_killed_after_a_generation_resumes_to_the_same_end(cluster, tmp
     assert a["es"].opts["randn"].rng.bit_generator.state == b["es"].opts["randn"].rng.bit_generator.state
 
 
+def test_a_node_removed_mid_generation_loses_nothing(cluster, tmp_path):
+    """The second node stops (its raylet and workers) while chunks run on it: they are re-run on
+    the head, the next generation runs on the head alone, and a node added later takes the lost
+    actor back. Runs after the other cluster tests (it changes the cluster)."""
+    spec = shoal.EvaluationSpec.from_ron(SPEC.replace("duration: 1.0", "duration: 2.0"))
+    rng = np.random.default_rng(9)
+    g = rng.uniform(spec.lower, spec.upper, size=(12, spec.genome_length))
+    plain = shoal.evaluate(g, spec)
+    with RayEvaluator(actors=2, chunks_per_actor=3) as ev:
+        nodes = {ray.get(a.ping.remote())["node_id"] for a in ev.actors}
+        assert len(nodes) == 2, "the actors should be on both nodes"
+        second = [n for n in cluster.list_all_nodes() if n is not cluster.head_node][0]
+        t = threading.Timer(0.4, lambda: cluster.remove_node(second))
+        t.start()
+        r = ev.evaluate(g, spec)
+        t.join()
+        assert ev.stats["reruns"] >= 1, ev.stats
+        same(r, plain)
+        # One actor left (the other waits for a node): the next batch still completes.
+        same(ev.evaluate(g, spec), plain)
+        cluster.add_node(num_cpus=1, node_ip_address=LOOPBACK)
+        same(ev.evaluate(g, spec), plain)
+
+
 def test_a_checkpoint_of_another_run_is_refused(tmp_path):
     run_file = tmp_path / "run.ron"
     run_file.write_text(RUN_RON.replace("generations: 4", "generations: 1"))

@@ -186,6 +186,7 @@ class RayEvaluator:
         self._actor_cls = ray.remote(**opts)(_Worker)
         self._actors = [self._actor_cls.remote(self.cpus_per_actor) for _ in range(actors)]
         self._specs: Dict[str, Any] = {}  # digest -> object reference of the spec's JSON
+        self._resting: Dict[Any, int] = {}  # ping ref -> actor index
         self.stats: Dict[str, Any] = {}
         # Every actor up before the first generation, so that its start is not counted there.
         try:
@@ -247,7 +248,9 @@ class RayEvaluator:
         done: Dict[int, Results] = {}
         inflight: Dict[Any, tuple] = {}  # object ref -> (chunk, actor index)
         load = [0] * len(self._actors)
-        resting: Dict[Any, int] = {}  # ping ref -> actor index, for actors that died
+        # Actors that died, by the ping that tells when they are back: kept from call to call,
+        # so that no chunk is sent to an actor still restarting (or waiting for a node).
+        resting = self._resting
         reruns = 0
         chunk_failures = 0
 
@@ -266,6 +269,8 @@ class RayEvaluator:
         submit()
         t_submit = time.perf_counter() - t0
         while len(done) < len(bounds):
+            # Every chunk is in flight or queued; a queued chunk waits for an actor to free up or
+            # come back, so the pings of the resting actors are waited on too.
             waiting = list(inflight) + list(resting)
             ready, _ = ray.wait(waiting, num_returns=1, timeout=None)
             r = ready[0]
@@ -274,7 +279,12 @@ class RayEvaluator:
                 try:
                     ray.get(r)
                 except ray.exceptions.RayActorError:
-                    # Out of restarts, or its node is gone for good: a new actor takes its place.
+                    # Out of restarts, or unreachable: a new actor takes its place (the old one
+                    # is ended for good first, so that a late restart holds no CPU).
+                    try:
+                        ray.kill(self._actors[i], no_restart=True)
+                    except Exception:  # already gone
+                        pass
                     self._actors[i] = self._actor_cls.remote(self.cpus_per_actor)
                     resting[self._actors[i].ping.remote()] = i
                 submit()
@@ -321,6 +331,7 @@ class RayEvaluator:
             except Exception:  # already gone
                 pass
         self._actors = []
+        self._resting = {}
         if self._started_ray:
             ray.shutdown()
             self._started_ray = False
