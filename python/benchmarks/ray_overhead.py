@@ -1,7 +1,7 @@
 """Ray's overhead on shoal's evaluations, measured on this machine, and the scaling model of
 ``docs/distributed.md`` fitted to it.
 
-    python python/bench/ray_overhead.py [--rounds 5] [--population 24] [--duration 4.0]
+    python python/benchmarks/ray_overhead.py [--rounds 5] [--population 24] [--duration 4.0]
 
 Paired rounds, in turn: ``shoal.evaluate`` on 2 threads, a ``RayEvaluator`` with 1 actor of 2
 CPUs, one with 2 actors of 1 CPU (local Ray on 127.0.0.1). Medians of the rounds are printed,
