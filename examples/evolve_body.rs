@@ -9,9 +9,7 @@
 mod common;
 
 use shoal::env::{EnvironmentDef, Start, Starts};
-use shoal::evolve::{
-    BodyEncoding, BodyOscillatorEncoding, Encoding, EvaluationSpec, Fitness, Optimiser, RunDef,
-};
+use shoal::evolve::{BodyEncoding, BodyOscillatorEncoding, Encoding, EvaluationSpec, Fitness};
 
 fn main() {
     let args = common::Args::parse("evolve_body", 30, 12, 5.0);
@@ -27,30 +25,21 @@ fn main() {
         },
         ..BodyOscillatorEncoding::default()
     });
-    let def = RunDef {
-        evaluation: EvaluationSpec {
-            encoding,
-            environment: EnvironmentDef::reduced_default(),
-            source: glam::Vec2::ZERO,
-            starts: Starts::List(vec![Start {
-                center: glam::Vec2::ZERO,
-                heading: 0.0,
-            }]),
-            duration: args.duration,
-            step: Default::default(),
-            fitness: Fitness::Distance { direction: None },
-            seed: args.seed,
-            walls: Default::default(),
-        },
-        optimiser: Optimiser::CmaEs {
-            sigma: 0.2,
-            population: Some(args.population),
-        },
-        generations: args.generations,
+    let evaluation = EvaluationSpec {
+        encoding,
+        environment: EnvironmentDef::reduced_default(),
+        source: glam::Vec2::ZERO,
+        starts: Starts::List(vec![Start {
+            center: glam::Vec2::ZERO,
+            heading: 0.0,
+        }]),
+        duration: args.duration,
+        step: Default::default(),
+        fitness: Fitness::Distance { direction: None },
         seed: args.seed,
-        initial: None,
-        resample_starts: false,
+        walls: Default::default(),
     };
+    let def = common::cma_run(evaluation, 0.2, &args);
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);
     if let shoal::env::SwimmerSpec::SoftBody { body, .. } = &best {

@@ -10,7 +10,7 @@ mod common;
 
 use shoal::env::{EnvironmentDef, Starts, SwimmerSpec};
 use shoal::evolve::fitness::SourceDistance;
-use shoal::evolve::{CtrnnEncoding, Encoding, EvaluationSpec, Fitness, Optimiser, RunDef};
+use shoal::evolve::{CtrnnEncoding, Encoding, EvaluationSpec, Fitness};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{Chemotaxis, Modulated, SoftController, SoftSwimmerDef};
 
@@ -34,17 +34,7 @@ fn main() {
         seed: args.seed,
         walls: Default::default(),
     };
-    let def = RunDef {
-        evaluation: evaluation.clone(),
-        optimiser: Optimiser::CmaEs {
-            sigma: 0.25,
-            population: Some(args.population),
-        },
-        generations: args.generations,
-        seed: args.seed,
-        initial: None,
-        resample_starts: false,
-    };
+    let def = common::cma_run(evaluation.clone(), 0.25, &args);
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);
     let b = SwimmerSpec::SoftBody {

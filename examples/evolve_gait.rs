@@ -9,7 +9,7 @@
 mod common;
 
 use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec, TankDef};
-use shoal::evolve::{Encoding, EvaluationSpec, Fitness, GaitEncoding, Optimiser, RunDef};
+use shoal::evolve::{Encoding, EvaluationSpec, Fitness, GaitEncoding};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{EdgeDrive, Oscillators, Rhythm, SoftController, SoftSwimmerDef};
 
@@ -29,17 +29,7 @@ fn main() {
         seed: args.seed,
         walls: Default::default(),
     };
-    let def = RunDef {
-        evaluation: evaluation.clone(),
-        optimiser: Optimiser::CmaEs {
-            sigma: 0.25,
-            population: Some(args.population),
-        },
-        generations: args.generations,
-        seed: args.seed,
-        initial: None,
-        resample_starts: false,
-    };
+    let def = common::cma_run(evaluation.clone(), 0.25, &args);
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);
     let paper = SwimmerSpec::SoftBody {

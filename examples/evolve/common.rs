@@ -5,7 +5,7 @@
 #![allow(dead_code)]
 
 use shoal::env::SwimmerSpec;
-use shoal::evolve::{evaluate_swimmer, Checkpoint, Evaluation, EvaluationSpec, RunDef};
+use shoal::evolve::{evaluate_swimmer, Checkpoint, Evaluation, EvaluationSpec, Optimiser, RunDef};
 use std::path::PathBuf;
 
 /// `--generations N --population P --duration SECONDS --seed S --out DIR [--threads T]`.
@@ -72,6 +72,22 @@ impl Args {
             .find(|(k, _)| k == key)
             .and_then(|(_, v)| v.parse().ok())
             .unwrap_or(default)
+    }
+}
+
+/// A CMA-ES run of `evaluation` with step size `sigma` (unit box) and the command line's
+/// population, generations and seed.
+pub fn cma_run(evaluation: EvaluationSpec, sigma: f64, args: &Args) -> RunDef {
+    RunDef {
+        evaluation,
+        optimiser: Optimiser::CmaEs {
+            sigma,
+            population: Some(args.population),
+        },
+        generations: args.generations,
+        seed: args.seed,
+        initial: None,
+        resample_starts: false,
     }
 }
 

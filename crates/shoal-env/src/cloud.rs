@@ -4,7 +4,7 @@
 //! towards, which induces a current against the swimmer's motion.
 
 use crate::environment::Environment;
-use crate::error::{invalid, EnvResult};
+use crate::error::{invalid, non_negative, positive, EnvResult};
 use crate::guard::{WaterHeld, MIN_HELD_CLOUD};
 use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
@@ -114,22 +114,6 @@ impl Default for ParticleCloudDef {
             seed: 0,
             water: WaterDef::default(),
         }
-    }
-}
-
-fn positive(field: &'static str, v: f32) -> EnvResult<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be finite and > 0"))
-    }
-}
-
-fn non_negative(field: &'static str, v: f32) -> EnvResult<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be finite and >= 0"))
     }
 }
 

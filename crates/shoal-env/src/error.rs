@@ -57,3 +57,21 @@ pub(crate) fn invalid(
         reason,
     }
 }
+
+/// `field` must be finite and > 0.
+pub(crate) fn positive(field: &'static str, v: f32) -> EnvResult<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be finite and > 0"))
+    }
+}
+
+/// `field` must be finite and >= 0.
+pub(crate) fn non_negative(field: &'static str, v: f32) -> EnvResult<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "must be finite and >= 0"))
+    }
+}

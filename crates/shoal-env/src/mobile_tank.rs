@@ -23,7 +23,7 @@
 
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
-use crate::error::{invalid, EnvResult};
+use crate::error::{invalid, positive, EnvResult};
 use crate::guard::{WaterHeld, MIN_HELD_CLOSED};
 use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
@@ -78,14 +78,6 @@ impl Default for MobileTankDef {
             stray_margin: 0.5,
             water: WaterDef::default(),
         }
-    }
-}
-
-fn positive(field: &'static str, v: f32) -> EnvResult<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be finite and > 0"))
     }
 }
 

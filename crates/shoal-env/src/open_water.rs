@@ -20,7 +20,7 @@
 
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
-use crate::error::{invalid, EnvResult};
+use crate::error::{invalid, non_negative, positive, EnvResult};
 use crate::settings::StepSettings;
 use crate::swimmer::Swimmer;
 use crate::tank::clear_swimmer_volume;
@@ -88,22 +88,6 @@ impl Default for OpenWaterDef {
             ring_color: 3,
             water: WaterDef::default(),
         }
-    }
-}
-
-fn positive(field: &'static str, v: f32) -> EnvResult<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be finite and > 0"))
-    }
-}
-
-fn non_negative(field: &'static str, v: f32) -> EnvResult<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be finite and >= 0"))
     }
 }
 

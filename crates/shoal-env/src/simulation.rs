@@ -29,6 +29,8 @@ pub struct Simulation {
     swimmer_bodies: Vec<shoal_rigid::BodyHandle>,
     guard: Guard,
     wall_contact: WallContact,
+    /// Whether the world holds any body besides the swimmer's (walls are made in `setup`).
+    has_walls: bool,
 }
 
 /// When the swimmer touched a body of the environment (a tank wall): the rigid contact that
@@ -78,6 +80,7 @@ impl Simulation {
         }
         let mut swimmer_bodies = swimmer.bodies();
         swimmer_bodies.sort_unstable();
+        let has_walls = world.body_count() > swimmer_bodies.len();
         let length = crate::cloud::swimmer_length(&world, &swimmer);
         let guard = Guard::new(&world, &swimmer, environment.as_ref(), settings.dt, length);
         Ok(Simulation {
@@ -92,6 +95,7 @@ impl Simulation {
             steps: 0,
             coupling: RigidCoupling::new(),
             wall_contact: WallContact::default(),
+            has_walls,
         })
     }
 
@@ -215,6 +219,9 @@ impl Simulation {
     /// Whether a swimmer body touches a body that is not the swimmer's (the walls: the
     /// environment's bodies are the only others in the world).
     fn note_wall_contact(&mut self) {
+        if !self.has_walls {
+            return;
+        }
         let own = |b| self.swimmer_bodies.binary_search(&b).is_ok();
         if self.world.touching_pairs().any(|(a, b)| own(a) != own(b)) {
             self.wall_contact.steps += 1;
