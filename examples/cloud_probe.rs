@@ -15,7 +15,10 @@ use shoal::env::{
 };
 use shoal::swimmers::jet::{JetController, JetStroke, JetSwimmerDef};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
-use shoal::swimmers::{Pacemaker, SideDrive};
+use shoal::swimmers::{
+    EdgeDrive, Oscillators, Pacemaker, Rhythm, SideDrive, SoftController, SoftSwimmerDef,
+    StrokeShape,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -130,6 +133,45 @@ struct Args {
     /// Seed of the cloud's RNG.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// An oscillator gait for the paper's triangle as a soft body, replacing `--swimmer`:
+    /// `FREQ,CONTRACTION,A0,A1,P0,P1` (rad/s, contraction fraction of an asymmetric stroke or
+    /// 0.5 with `--sine`, amplitudes m, phases rad), as `GaitEncoding` decodes its genes.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    gait: Option<Vec<f32>>,
+    /// With `--gait`: a sine stroke instead of the asymmetric one.
+    #[arg(long)]
+    sine: bool,
+}
+
+/// The `--gait` swimmer: the paper's triangle as a soft body with oscillators.
+fn gait_swimmer(g: &[f32], sine: bool) -> SwimmerSpec {
+    let shape = if sine {
+        StrokeShape::Sine
+    } else {
+        StrokeShape::Asymmetric {
+            contraction_fraction: g[1],
+        }
+    };
+    SwimmerSpec::SoftBody {
+        body: SoftSwimmerDef::triangle(&TriangleSwimmerDef::default(), 2.0),
+        controller: SoftController::Oscillators(Oscillators {
+            rhythm: Rhythm {
+                angular_frequency: g[0],
+                shape,
+                ..Rhythm::default()
+            },
+            edges: vec![
+                EdgeDrive {
+                    amplitude: g[2],
+                    phase: g[4],
+                },
+                EdgeDrive {
+                    amplitude: g[3],
+                    phase: g[5],
+                },
+            ],
+        }),
+    }
 }
 
 /// Quantiles (50 %, 90 %, 99 %) of the particles' Chebyshev distance from `center`, m.
@@ -166,10 +208,14 @@ fn spread(env: &dyn Environment, center: Vec2) -> (Vec2, Vec2, Vec2) {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
+    if args.gait.as_ref().is_some_and(|g| g.len() != 6) {
+        return Err("--gait takes six comma-separated numbers".into());
+    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads)
         .build_global()?;
     let spec = match args.swimmer {
+        _ if args.gait.is_some() => gait_swimmer(args.gait.as_deref().unwrap(), args.sine),
         Kind::Triangle
         | Kind::Idle
         | Kind::RightLead

@@ -8,15 +8,27 @@
 #[path = "evolve/common.rs"]
 mod common;
 
+use clap::Parser;
 use shoal::env::{EnvironmentDef, Starts, SwimmerSpec};
 use shoal::evolve::fitness::SourceDistance;
 use shoal::evolve::{CtrnnEncoding, Encoding, EvaluationSpec, Fitness};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{Chemotaxis, Modulated, SoftController, SoftSwimmerDef};
 
+/// Evolves a CTRNN controller for the triangle to approach the source, against Swimmer B on the same starts.
+#[derive(Parser)]
+struct Cli {
+    #[command(flatten)]
+    common: common::Common,
+    /// Random starts each genome is scored on (at least 1).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..))]
+    starts: u64,
+}
+
 fn main() {
-    let args = common::Args::parse("evolve_chemotaxis", 30, 10, 20.0);
-    let starts: usize = args.get("starts", 4);
+    let cli = Cli::parse();
+    let args = cli.common.resolve("evolve_chemotaxis", 30, 10, 20.0);
+    let starts = cli.starts as usize;
     let evaluation = EvaluationSpec {
         encoding: Encoding::Ctrnn(CtrnnEncoding::default()),
         environment: EnvironmentDef::reduced_default(),

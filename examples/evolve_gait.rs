@@ -8,13 +8,22 @@
 #[path = "evolve/common.rs"]
 mod common;
 
-use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec, TankDef};
+use clap::Parser;
+use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec};
 use shoal::evolve::{Encoding, EvaluationSpec, Fitness, GaitEncoding};
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{EdgeDrive, Oscillators, Rhythm, SoftController, SoftSwimmerDef};
 
+/// Evolves the triangle's gait for speed in the default reduced environment, then re-measures it in the 20 m tank.
+#[derive(Parser)]
+struct Cli {
+    #[command(flatten)]
+    common: common::Common,
+}
+
 fn main() {
-    let args = common::Args::parse("evolve_gait", 30, 10, 5.0);
+    let cli = Cli::parse();
+    let args = cli.common.resolve("evolve_gait", 30, 10, 5.0);
     let evaluation = EvaluationSpec {
         encoding: Encoding::Gait(GaitEncoding::default()),
         environment: EnvironmentDef::reduced_default(),
@@ -45,34 +54,12 @@ fn main() {
             ],
         }),
     };
-    // The tank: 20 m, swimmer starting 5 m behind the centre so it has room ahead.
-    let mut tank = evaluation.clone();
-    tank.environment = EnvironmentDef::Tank(TankDef {
-        side: 20.0,
-        ..TankDef::default()
-    });
-    tank.starts = Starts::List(vec![Start {
-        center: glam::Vec2::new(-5.0, 0.0),
-        heading: 0.0,
-    }]);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads)
-        .build()
-        .unwrap();
-    let rows = pool.install(|| {
-        [("evolved", &best), ("paper synchronous", &paper)].map(|(name, s)| {
-            let (c, t) = rayon::join(|| common::score(s, &evaluation), || common::score(s, &tank));
-            (name, c, t)
-        })
-    });
-    println!(
-        "speed over {} s (m/s), net displacement / duration:",
-        args.duration
+    let rows = common::against_tank(
+        &[("evolved", &best), ("paper synchronous", &paper)],
+        &evaluation,
+        args.threads,
+        "speed (m/s), net displacement / duration,",
     );
-    println!("{:<20} {:>12} {:>12}", "gait", "reduced", "20 m tank");
-    for (name, c, t) in &rows {
-        println!("{name:<20} {:>12.4} {:>12.4}", c.fitness, t.fitness);
-    }
     let (_, ec, et) = &rows[0];
     let (_, pc, pt) = &rows[1];
     if ec.fitness > pc.fitness && et.fitness <= pt.fitness {

@@ -4,11 +4,35 @@
 // Each example uses part of this module.
 #![allow(dead_code)]
 
-use shoal::env::SwimmerSpec;
+use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec, TankDef};
 use shoal::evolve::{evaluate_swimmer, Checkpoint, Evaluation, EvaluationSpec, Optimiser, RunDef};
 use std::path::PathBuf;
 
-/// `--generations N --population P --duration SECONDS --seed S --out DIR [--threads T]`.
+/// The options every `evolve_*` example takes (flatten into the example's own parser); unset
+/// ones take the example's defaults in [`Common::resolve`].
+#[derive(clap::Args, Debug)]
+pub struct Common {
+    /// Generations to run.
+    #[arg(long)]
+    pub generations: Option<u64>,
+    /// Genomes per generation (at least 2).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Simulated time of each evaluation, s (more than the 0.7 s warm-up).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Seed of the optimiser and of the evaluations.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output folder (resumed if it holds the run's checkpoint) [default: out/NAME].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// The resolved common options.
 pub struct Args {
     pub generations: u64,
     pub population: usize,
@@ -16,62 +40,34 @@ pub struct Args {
     pub seed: u64,
     pub out: PathBuf,
     pub threads: usize,
-    pub extra: Vec<(String, String)>,
 }
 
-impl Args {
-    /// Parses the command line over the example's defaults; exits with a message on a bad one.
-    pub fn parse(name: &str, generations: u64, population: usize, duration: f64) -> Args {
-        let mut a = Args {
-            generations,
-            population,
-            duration,
-            seed: 1,
-            out: PathBuf::from("out").join(name),
-            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
-            extra: vec![],
+impl Common {
+    /// The options over the example's defaults; exits with a message (status 2) on values no
+    /// run can take.
+    pub fn resolve(self, name: &str, generations: u64, population: usize, duration: f64) -> Args {
+        let a = Args {
+            generations: self.generations.unwrap_or(generations),
+            population: self.population.unwrap_or(population),
+            duration: self.duration.unwrap_or(duration),
+            seed: self.seed,
+            out: self.out.unwrap_or_else(|| PathBuf::from("out").join(name)),
+            threads: self
+                .threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
         };
-        let argv: Vec<String> = std::env::args().skip(1).collect();
-        let fail = |m: String| -> ! {
+        if a.population < 2
+            || a.generations == 0
+            || a.threads == 0
+            || a.duration.is_nan()
+            || a.duration <= 0.7
+        {
             eprintln!(
-                "{name}: {m}\nusage: {name} [--generations N] [--population P] [--duration SECONDS] [--seed S] [--out DIR] [--threads T]"
+                "{name}: need --population >= 2, --generations >= 1, --threads >= 1 and --duration > 0.7 (the warm-up)"
             );
-            std::process::exit(2)
-        };
-        let mut i = 0;
-        while i < argv.len() {
-            let key = argv[i].trim_start_matches("--").to_string();
-            let value = argv
-                .get(i + 1)
-                .cloned()
-                .unwrap_or_else(|| fail(format!("--{key} needs a value")));
-            match key.as_str() {
-                "generations" => a.generations = parsed(name, &key, &value),
-                "population" => a.population = parsed(name, &key, &value),
-                "duration" => a.duration = parsed(name, &key, &value),
-                "seed" => a.seed = parsed(name, &key, &value),
-                "threads" => a.threads = parsed(name, &key, &value),
-                "out" => a.out = PathBuf::from(&value),
-                _ => a.extra.push((key, value)),
-            }
-            i += 2;
-        }
-        if a.population < 2 || a.generations == 0 || a.duration.is_nan() || a.duration <= 0.7 {
-            fail(
-                "need --population >= 2, --generations >= 1 and --duration > 0.7 (the warm-up)"
-                    .into(),
-            );
+            std::process::exit(2);
         }
         a
-    }
-
-    /// An extra option's value, parsed, or `default`.
-    pub fn get<T: std::str::FromStr>(&self, key: &str, default: T) -> T {
-        self.extra
-            .iter()
-            .find(|(k, _)| k == key)
-            .and_then(|(_, v)| v.parse().ok())
-            .unwrap_or(default)
     }
 }
 
@@ -117,13 +113,6 @@ pub fn run(def: &RunDef, args: &Args) -> Checkpoint {
     state
 }
 
-fn parsed<T: std::str::FromStr>(name: &str, key: &str, value: &str) -> T {
-    value.parse().unwrap_or_else(|_| {
-        eprintln!("{name}: --{key} {value}: not a valid value");
-        std::process::exit(2)
-    })
-}
-
 /// The best genome's swimmer.
 pub fn best_swimmer(state: &Checkpoint) -> SwimmerSpec {
     let (genome, _) = state.best.as_ref().expect("at least one generation ran");
@@ -138,4 +127,49 @@ pub fn best_swimmer(state: &Checkpoint) -> SwimmerSpec {
 /// Evaluates `swimmer` under `spec` with the spec's seed on `threads` threads.
 pub fn score(swimmer: &SwimmerSpec, spec: &EvaluationSpec) -> Evaluation {
     evaluate_swimmer(swimmer, spec.seed, spec)
+}
+
+/// `spec` moved to the 20 m tank, the swimmer starting 5 m behind the centre facing +x so it
+/// has room ahead: the reference a reduced-environment fitness is checked against.
+pub fn in_tank(spec: &EvaluationSpec) -> EvaluationSpec {
+    let mut tank = spec.clone();
+    tank.environment = EnvironmentDef::Tank(TankDef {
+        side: 20.0,
+        ..TankDef::default()
+    });
+    tank.starts = Starts::List(vec![Start {
+        center: glam::Vec2::new(-5.0, 0.0),
+        heading: 0.0,
+    }]);
+    tank
+}
+
+/// Scores each named swimmer under `spec` and in the 20 m tank ([`in_tank`]) in parallel on
+/// `threads` threads, and prints the table; returns (name, reduced, tank) per swimmer.
+pub fn against_tank<'a>(
+    swimmers: &[(&'a str, &SwimmerSpec)],
+    spec: &EvaluationSpec,
+    threads: usize,
+    measure: &str,
+) -> Vec<(&'a str, Evaluation, Evaluation)> {
+    let tank = in_tank(spec);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    let rows: Vec<_> = pool.install(|| {
+        swimmers
+            .iter()
+            .map(|&(name, s)| {
+                let (c, t) = rayon::join(|| score(s, spec), || score(s, &tank));
+                (name, c, t)
+            })
+            .collect()
+    });
+    println!("{measure} over {} s:", spec.duration);
+    println!("{:<20} {:>12} {:>12}", "swimmer", "reduced", "20 m tank");
+    for (name, c, t) in &rows {
+        println!("{name:<20} {:>12.4} {:>12.4}", c.fitness, t.fitness);
+    }
+    rows
 }
