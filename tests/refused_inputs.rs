@@ -77,6 +77,31 @@ const CASES: &[(&str, &str, &str, &str, usize)] = &[
         "environment.water.radius",
         11,
     ),
+    // Found by the fuzz campaign: at 4e9 rad f32 headings are 256 rad apart, and the
+    // triangle's three vertices collapsed onto one angle (accepted, then failed to build).
+    (
+        "gait_forward_no_fluid",
+        "heading: 0.0)",
+        "heading: 4000000000)",
+        "starts.heading",
+        11,
+    ),
+    // Found by the fuzz campaign: the drag force overflowed to a NaN at the first step.
+    (
+        "gait_drag_symmetric",
+        "density: 1.0,",
+        "density: 3.4e38,",
+        "environment.density",
+        6,
+    ),
+    // Found by the fuzz campaign: the cloud's spring overflowed to a NaN velocity.
+    (
+        "cloud_confined_swimmer_c",
+        "restoring_stiffness: 50000.0,",
+        "restoring_stiffness: 3.4e38,",
+        "environment.restoring_stiffness",
+        15,
+    ),
     (
         "jet_tank_straight",
         "            stroke: Both,",

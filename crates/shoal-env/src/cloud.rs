@@ -145,6 +145,13 @@ impl ParticleCloudDef {
             "ParticleCloudDef.restoring_stiffness",
             self.restoring_stiffness,
         )?;
+        if self.restoring_stiffness > crate::limits::MAX_RESTORING_STIFFNESS {
+            return Err(invalid(
+                "ParticleCloudDef.restoring_stiffness",
+                self.restoring_stiffness,
+                "must be <= 1e12 (limits::MAX_RESTORING_STIFFNESS)",
+            ));
+        }
         positive(
             "ParticleCloudDef.max_restoring_acceleration",
             self.max_restoring_acceleration,

@@ -176,7 +176,7 @@ pub struct DragEnvironment {
 pub const DEFAULT_DRAG_SUBSTEPS: u32 = 8;
 
 impl DragDef {
-    /// Rejects non-positive or non-finite coefficients, naming the field.
+    /// Rejects non-positive, non-finite or absurdly large coefficients, naming the field.
     pub fn validate(&self) -> crate::EnvResult<()> {
         for (field, v) in [
             ("DragDef.density", self.density),
@@ -185,6 +185,13 @@ impl DragDef {
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(crate::error::invalid(field, v, "must be finite and > 0"));
+            }
+            if v > crate::limits::MAX_DRAG_COEFFICIENT {
+                return Err(crate::error::invalid(
+                    field,
+                    v,
+                    "must be <= 1e6 (limits::MAX_DRAG_COEFFICIENT)",
+                ));
             }
         }
         Ok(())

@@ -50,6 +50,23 @@ pub const MIN_SWIMMER_DIAMETERS: f32 = 4.0;
 /// centre), m: f32 positions resolve 8 mm at 10⁵ m, and further out the geometry overflows.
 pub const MAX_COORDINATE: f32 = 1e5;
 
+/// Largest magnitude of a start heading, rad: f32 resolves 0.06 mrad at 1,000 rad, but at
+/// 4·10⁹ rad its spacing is 256 rad, so the swimmer's vertices, placed at the heading plus fixed
+/// angles, would all land at one angle (a degenerate body).
+pub const MAX_HEADING: f32 = 1_000.0;
+
+/// Largest value of each drag coefficient (`DragDef.density`, `shape_coefficient`,
+/// `normal_to_tangential`): 10⁶ times the paper's. Their product times a squared body speed
+/// must stay finite in f32 (3.4·10³⁸) for the drag's cap to act on it; at 10⁶ each and the
+/// runaway guard's 2,000 m/s it is 4·10²⁴ N per metre of face.
+pub const MAX_DRAG_COEFFICIENT: f32 = 1e6;
+
+/// Largest cloud restoring stiffness, 1/s²: 10⁹ times the paper's. The spring's acceleration
+/// is the stiffness times a particle's distance beyond the confining square before it is
+/// capped; the product must stay finite in f32 for the cap to act (at 10³⁸ it overflowed to
+/// infinity, and the capped vector was NaN).
+pub const MAX_RESTORING_STIFFNESS: f32 = 1e12;
+
 /// The settable resource limits of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -554,7 +554,7 @@ impl Scenario {
             Starts::List(list) => {
                 for s in list {
                     finite("starts.center", s.center.x + s.center.y, s.center)?;
-                    finite("starts.heading", s.heading, s.heading)?;
+                    heading_in_range(s.heading)?;
                 }
             }
             Starts::Random {
@@ -569,7 +569,7 @@ impl Scenario {
                 finite_positive("starts.side", *side as f64)?;
                 finite("starts.offset", offset.x + offset.y, offset)?;
                 if let Some(h) = heading {
-                    finite("starts.heading", *h, h)?;
+                    heading_in_range(*h)?;
                 }
             }
         }
@@ -729,6 +729,22 @@ fn validate_pacemaker(p: &Pacemaker) -> ScenarioResult<()> {
         p.angular_frequency as f64,
     )?;
     finite_non_negative("swimmer.pacemaker.start_time", p.start_time as f64)
+}
+
+/// A start heading must be finite and within [`limits::MAX_HEADING`] rad of zero.
+fn heading_in_range(h: f32) -> ScenarioResult<()> {
+    finite("starts.heading", h, h)?;
+    if h.abs() > limits::MAX_HEADING {
+        return Err(invalid_owned(
+            "starts.heading",
+            h,
+            format!(
+                "must be within ±{} rad (give the angle modulo 2π)",
+                limits::MAX_HEADING
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn invalid(field: &str, value: impl std::fmt::Debug, reason: &str) -> ScenarioError {
