@@ -150,7 +150,9 @@ impl EvaluationSpec {
         self.encoding.validate()?;
         self.fitness.validate()?;
         if let Encoding::Ctrnn(c) = &self.encoding {
-            if (c.tau.0 as f64) < 10.0 * self.step.dt as f64 {
+            // Within f32 rounding: the default 0.01 s is ten of the default 1 ms steps, though
+            // 0.01f32 is a hair below 10 × 0.001f32.
+            if (c.tau.0 as f64) < 10.0 * self.step.dt as f64 * (1.0 - 1e-6) {
                 return Err(invalid(
                     "encoding.tau",
                     c.tau,

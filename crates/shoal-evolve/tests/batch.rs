@@ -32,6 +32,38 @@ fn spec() -> EvaluationSpec {
     }
 }
 
+#[test]
+fn every_default_encoding_validates_under_the_default_step() {
+    // The CTRNN's shortest time constant (0.01 s) is exactly ten 1 ms steps, which an f32/f64
+    // comparison once refused, so the default chemotaxis spec could not run.
+    for encoding in [
+        Encoding::Gait(GaitEncoding::default()),
+        Encoding::SensorController(Default::default()),
+        Encoding::Ctrnn(Default::default()),
+        Encoding::BodyAndOscillators(Default::default()),
+    ] {
+        let spec = EvaluationSpec {
+            encoding,
+            environment: EnvironmentDef::reduced_default(),
+            ..spec()
+        };
+        spec.validate()
+            .unwrap_or_else(|e| panic!("{:?}: {e}", spec.encoding));
+    }
+    // A time constant below ten steps is still refused.
+    let mut c = shoal_evolve::CtrnnEncoding::default();
+    c.tau.0 = 0.009;
+    let spec = EvaluationSpec {
+        encoding: Encoding::Ctrnn(c),
+        ..spec()
+    };
+    assert!(spec
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("encoding.tau"));
+}
+
 fn genomes(spec: &EvaluationSpec, count: usize) -> Vec<Vec<f64>> {
     let genes = spec.encoding.genes();
     (0..count)
