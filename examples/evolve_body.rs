@@ -9,10 +9,10 @@
 
 #[path = "evolve/common.rs"]
 mod common;
+#[path = "evolve/specs.rs"]
+mod specs;
 
 use clap::Parser;
-use shoal::env::{EnvironmentDef, Start, Starts};
-use shoal::evolve::{BodyEncoding, BodyOscillatorEncoding, Encoding, EvaluationSpec, Fitness};
 
 /// Co-evolves a body and its oscillators for distance in the default reduced environment, then re-measures it in the 20 m tank.
 #[derive(Parser)]
@@ -28,27 +28,7 @@ fn main() {
     let cli = Cli::parse();
     let args = cli.common.resolve("evolve_body", 30, 12, 5.0);
     let vertices = cli.vertices as usize;
-    let encoding = Encoding::BodyAndOscillators(BodyOscillatorEncoding {
-        body: BodyEncoding {
-            vertices,
-            ..BodyEncoding::default()
-        },
-        ..BodyOscillatorEncoding::default()
-    });
-    let evaluation = EvaluationSpec {
-        encoding,
-        environment: EnvironmentDef::reduced_default(),
-        source: glam::Vec2::ZERO,
-        starts: Starts::List(vec![Start {
-            center: glam::Vec2::ZERO,
-            heading: 0.0,
-        }]),
-        duration: args.duration,
-        step: Default::default(),
-        fitness: Fitness::Distance { direction: None },
-        seed: args.seed,
-        walls: Default::default(),
-    };
+    let evaluation = specs::body(vertices, args.duration, args.seed);
     let def = common::cma_run(evaluation.clone(), 0.2, &args);
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);

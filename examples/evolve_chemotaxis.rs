@@ -7,11 +7,11 @@
 
 #[path = "evolve/common.rs"]
 mod common;
+#[path = "evolve/specs.rs"]
+mod specs;
 
 use clap::Parser;
-use shoal::env::{EnvironmentDef, Starts, SwimmerSpec};
-use shoal::evolve::fitness::SourceDistance;
-use shoal::evolve::{CtrnnEncoding, Encoding, EvaluationSpec, Fitness};
+use shoal::env::SwimmerSpec;
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{Chemotaxis, Modulated, SoftController, SoftSwimmerDef};
 
@@ -29,23 +29,7 @@ fn main() {
     let cli = Cli::parse();
     let args = cli.common.resolve("evolve_chemotaxis", 30, 10, 20.0);
     let starts = cli.starts as usize;
-    let evaluation = EvaluationSpec {
-        encoding: Encoding::Ctrnn(CtrnnEncoding::default()),
-        environment: EnvironmentDef::reduced_default(),
-        source: glam::Vec2::ZERO,
-        // The paper's set-up: starts uniform in a 16 m square around the source, any heading.
-        starts: Starts::Random {
-            count: starts.max(1),
-            side: 16.0,
-            offset: glam::Vec2::ZERO,
-            heading: None,
-        },
-        duration: args.duration,
-        step: Default::default(),
-        fitness: Fitness::Chemotaxis(SourceDistance::Mean),
-        seed: args.seed,
-        walls: Default::default(),
-    };
+    let evaluation = specs::chemotaxis(starts, args.duration, args.seed);
     let def = common::cma_run(evaluation.clone(), 0.25, &args);
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);

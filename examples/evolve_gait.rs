@@ -7,10 +7,11 @@
 
 #[path = "evolve/common.rs"]
 mod common;
+#[path = "evolve/specs.rs"]
+mod specs;
 
 use clap::Parser;
-use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec};
-use shoal::evolve::{Encoding, EvaluationSpec, Fitness, GaitEncoding};
+use shoal::env::SwimmerSpec;
 use shoal::swimmers::triangle::TriangleSwimmerDef;
 use shoal::swimmers::{EdgeDrive, Oscillators, Rhythm, SoftController, SoftSwimmerDef};
 
@@ -24,20 +25,7 @@ struct Cli {
 fn main() {
     let cli = Cli::parse();
     let args = cli.common.resolve("evolve_gait", 30, 10, 5.0);
-    let evaluation = EvaluationSpec {
-        encoding: Encoding::Gait(GaitEncoding::default()),
-        environment: EnvironmentDef::reduced_default(),
-        source: glam::Vec2::ZERO,
-        starts: Starts::List(vec![Start {
-            center: glam::Vec2::ZERO,
-            heading: 0.0,
-        }]),
-        duration: args.duration,
-        step: Default::default(),
-        fitness: Fitness::Speed,
-        seed: args.seed,
-        walls: Default::default(),
-    };
+    let evaluation = specs::gait(args.duration, args.seed);
     let def = common::cma_run(evaluation.clone(), 0.25, &args);
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);
