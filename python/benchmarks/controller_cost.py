@@ -1,7 +1,7 @@
 """A Python controller against a Rust one, per env step (40 physics steps of 1 ms).
 
 Paired rounds, one core: Swimmer B (the paper's sensor controller, in Rust) stepping 40 physics
-steps at a time, against ``SwimmerEnv`` driven by a small Python policy (a linear map of the 11
+steps at a time, against ``SwimmerEnv`` driven by a small Python policy (a linear map of the 10
 observations through tanh), which adds the observation, the action and the reward in Python.
 
     RAYON_NUM_THREADS=1 taskset -c 1 python python/benchmarks/controller_cost.py "Drag(density: 1.0)"
@@ -25,9 +25,10 @@ for k in range(5):
     t=time.perf_counter()
     for _ in range(25): sim.step(40)
     rust = (time.perf_counter()-t)/25
-    env = SwimmerEnv(task="chemotaxis", environment=ENV); env.reset(seed=k)
+    env = SwimmerEnv(task="chemotaxis", environment=ENV, max_actuated_edges=2, max_sensors=2)
+    env.reset(seed=k)
     # a python policy: a fixed linear map of the observation
-    W = np.random.default_rng(k).normal(size=(4, 11)).astype(np.float32) * 0.1
+    W = np.random.default_rng(k).normal(size=(4, 10)).astype(np.float32) * 0.1
     obs = env._observation()
     t=time.perf_counter()
     for _ in range(25):

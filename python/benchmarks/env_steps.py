@@ -46,7 +46,7 @@ def main() -> None:
         env._sim = _Timed(sim, timed)
         t = time.perf_counter()
         for _ in range(args.steps):
-            env.step(rng.uniform(-1, 1, 4).astype(np.float32))
+            env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
         wall = time.perf_counter() - t
         env._sim = sim
         rates.append(args.steps / wall)

@@ -1,9 +1,10 @@
 """Evolve a controller network for chemotaxis with neat-python through the Gymnasium env.
 
-Each genome's feed-forward network reads the 11 observations of
-``shoal/SwimmerChemotaxis-v0`` (sensor distances, side lengths, body-frame velocity, heading
-to the source, pacemaker phase) every env step (40 physics steps, 0.04 s) and sets the stroke
-of the two sides (``shoal.adapters.neat_eval_genomes``). Fitness: the mean approach to the
+Each genome's feed-forward network reads the 10 observations of
+``shoal/SwimmerChemotaxis-v0`` sized for the triangle (``max_actuated_edges=2, max_sensors=2``:
+sensor distances, actuated side lengths, body-frame velocity, heading to the source, pacemaker
+phase) every env step (40 physics steps, 0.04 s) and sets the stroke of the two sides
+(``shoal.adapters.neat_eval_genomes``). Fitness: the mean approach to the
 source over the episodes (m). Genomes run in Python threads, one env each: the physics steps
 release the GIL, so two threads use two cores.
 
@@ -42,7 +43,7 @@ reset_on_extinction   = True
 no_fitness_termination = True
 
 [DefaultGenome]
-num_inputs            = 11
+num_inputs            = 10
 num_outputs           = 4
 num_hidden            = 0
 feed_forward          = True
@@ -154,8 +155,10 @@ def main(argv: Optional[List[str]] = None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
 
     def make_env():
+        # Slots for the triangle's two sides and two sensors only: no padding to learn past.
         return SwimmerEnv(task="chemotaxis", environment=args.environment,
-                          max_episode_steps=args.episode_steps)
+                          max_episode_steps=args.episode_steps, max_actuated_edges=2,
+                          max_sensors=2)
 
     with tempfile.NamedTemporaryFile("w", suffix=".cfg", delete=False) as f:
         f.write(CONFIG.format(pop=args.population))

@@ -6,8 +6,8 @@ use shoal_rigid::{BodyHandle, World};
 use shoal_swimmers::jet::{JetController, JetSwimmer, JetSwimmerDef};
 use shoal_swimmers::triangle::{TriangleSwimmer, TriangleSwimmerDef, BACK_LEFT, BACK_RIGHT, FRONT};
 use shoal_swimmers::{
-    Chemotaxis, Pacemaker, SensorReading, SideDrive, SoftController, SoftSwimmer, SoftSwimmerDef,
-    SwimmerResult,
+    Chemotaxis, EdgeDrive, Oscillators, Pacemaker, Rhythm, SensorReading, SideDrive,
+    SoftController, SoftSwimmer, SoftSwimmerDef, SwimmerResult,
 };
 
 /// How the triangular swimmer's pacemaker is modulated.
@@ -62,6 +62,38 @@ impl SwimmerSpec {
             body: TriangleSwimmerDef::default(),
             pacemaker: Pacemaker::default(),
             control: TriangleControl::Chemotaxis(kind),
+        }
+    }
+
+    /// The same body driven open loop from outside, every amplitude and phase zero until
+    /// [`crate::Simulation::set_drive`] sets them: a triangle's control becomes `OpenLoop` (its
+    /// pacemaker kept); a soft body's controller becomes `Oscillators`, one drive per actuated
+    /// edge, on the rhythm it had (the default rhythm for a CTRNN, which has none). `None` for
+    /// the jet, whose stroke is not a set of edge drives.
+    pub fn open_loop(&self) -> Option<SwimmerSpec> {
+        match self {
+            SwimmerSpec::Triangle {
+                body, pacemaker, ..
+            } => Some(SwimmerSpec::Triangle {
+                body: body.clone(),
+                pacemaker: *pacemaker,
+                control: TriangleControl::OpenLoop(SideDrive::default()),
+            }),
+            SwimmerSpec::SoftBody { body, controller } => {
+                let rhythm = match controller {
+                    SoftController::Oscillators(o) => o.rhythm,
+                    SoftController::Modulated(m) => m.rhythm,
+                    SoftController::Ctrnn(_) => Rhythm::default(),
+                };
+                Some(SwimmerSpec::SoftBody {
+                    body: body.clone(),
+                    controller: SoftController::Oscillators(Oscillators {
+                        rhythm,
+                        edges: vec![EdgeDrive::default(); body.actuated_count()],
+                    }),
+                })
+            }
+            SwimmerSpec::Jet { .. } => None,
         }
     }
 }
@@ -245,5 +277,73 @@ impl Swimmer {
             )),
             Swimmer::Jet { .. } | Swimmer::SoftBody(_) => None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use shoal_swimmers::{Ctrnn, Modulated, StrokeShape};
+
+    fn soft(controller: SoftController) -> SwimmerSpec {
+        SwimmerSpec::SoftBody {
+            body: SoftSwimmerDef::triangle(&TriangleSwimmerDef::default(), 2.0),
+            controller,
+        }
+    }
+
+    #[test]
+    fn open_loop_keeps_the_body_and_rhythm_and_zeroes_the_drives() {
+        let rhythm = Rhythm {
+            angular_frequency: 40.0,
+            shape: StrokeShape::Asymmetric {
+                contraction_fraction: 0.3,
+            },
+            start_time: 0.2,
+        };
+        let zero = |rhythm| {
+            soft(SoftController::Oscillators(Oscillators {
+                rhythm,
+                edges: vec![EdgeDrive::default(); 2],
+            }))
+        };
+        let modulated = Modulated {
+            rhythm,
+            ..Modulated::swimmer(Chemotaxis::SwimmerB)
+        };
+        assert_eq!(
+            soft(SoftController::Modulated(modulated)).open_loop(),
+            Some(zero(rhythm))
+        );
+        let ctrnn: Ctrnn = ron::from_str(
+            "(tau: [0.1], bias: [0.0], gain: [1.0], weights: [[0.0]], outputs: [(neuron: 0, amplitude: 0.1), (neuron: 0, amplitude: 0.1)])",
+        )
+        .unwrap();
+        assert_eq!(
+            soft(SoftController::Ctrnn(ctrnn)).open_loop(),
+            Some(zero(Rhythm::default()))
+        );
+        let pacemaker = Pacemaker {
+            angular_frequency: 50.0,
+            ..Pacemaker::default()
+        };
+        let b = SwimmerSpec::Triangle {
+            body: TriangleSwimmerDef::default(),
+            pacemaker,
+            control: TriangleControl::Chemotaxis(Chemotaxis::SwimmerB),
+        };
+        assert_eq!(
+            b.open_loop(),
+            Some(SwimmerSpec::Triangle {
+                body: TriangleSwimmerDef::default(),
+                pacemaker,
+                control: TriangleControl::OpenLoop(SideDrive::default()),
+            })
+        );
+        let jet = SwimmerSpec::Jet {
+            body: JetSwimmerDef::default(),
+            controller: JetController::default(),
+        };
+        assert_eq!(jet.open_loop(), None);
     }
 }

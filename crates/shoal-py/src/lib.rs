@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyTuple};
 
 mod evaluate;
+mod open_loop;
 mod pools;
 mod scenario;
 mod simulation;
@@ -82,6 +83,8 @@ fn _shoal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<spec::Encoding>()?;
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<simulation::Pose>()?;
+    m.add_class::<open_loop::OpenLoopSwimmer>()?;
+    m.add_function(wrap_pyfunction!(open_loop::open_loop_swimmer, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate_raw, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::measure_names, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::rust_batch_seconds, m)?)?;

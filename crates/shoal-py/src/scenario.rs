@@ -45,6 +45,13 @@ impl Scenario {
             .map_err(scenario_error)
     }
 
+    /// The swimmer and its controller as RON text (the `swimmer:` field), e.g. for
+    /// `shoal.gym.SwimmerEnv(swimmer=...)`.
+    #[getter]
+    fn swimmer(&self) -> String {
+        crate::spec::to_ron(&self.inner.swimmer)
+    }
+
     /// Checks every value a run would use (raises `ScenarioError`; a parsed scenario passes).
     fn validate(&self) -> PyResult<()> {
         self.inner.validate().map_err(scenario_error)

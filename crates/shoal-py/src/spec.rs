@@ -12,12 +12,12 @@ pub(crate) fn spec_error(e: impl std::fmt::Display) -> PyErr {
 
 /// The RON dialect of scenario and spec files: `Variant(field: ...)` for newtype variants
 /// holding structs, and bare values for options.
-fn ron_options() -> ron::Options {
+pub(crate) fn ron_options() -> ron::Options {
     ron::Options::default()
         .with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES | Extensions::IMPLICIT_SOME)
 }
 
-fn to_ron<T: serde::Serialize>(value: &T) -> String {
+pub(crate) fn to_ron<T: serde::Serialize>(value: &T) -> String {
     let pretty = ron::ser::PrettyConfig::new().indentor("    ".to_string());
     ron_options()
         .to_string_pretty(value, pretty)

@@ -6,6 +6,7 @@ Units are SI throughout: metres, seconds, radians, kilograms. The guide is ``doc
   ``ScenarioError`` with the CLI's ``file:line:column`` message.
 - ``Simulation``: one run, stepped from Python; particle state as ``(N, 2) float32`` arrays.
 - ``EvaluationSpec``, ``Encoding``: how genomes become swimmers and are scored.
+- ``open_loop_swimmer(text)``: a triangle or soft body driven edge by edge from Python.
 - ``evaluate(genomes, spec)``: a batch on the Rust pool with the GIL released, the same numbers
   as ``shoal evaluate``.
 - ``shoal.gym`` (Gymnasium environments), ``shoal.adapters`` (pycma, EvoTorch, neat-python).
@@ -15,6 +16,7 @@ from ._shoal import (
     FAILED_FITNESS,
     Encoding,
     EvaluationSpec,
+    OpenLoopSwimmer,
     Pose,
     Scenario,
     ScenarioError,
@@ -22,6 +24,7 @@ from ._shoal import (
     SimulationError,
     SpecError,
     __version__,
+    open_loop_swimmer,
 )
 from ._evaluate import Results, evaluate
 
@@ -29,6 +32,7 @@ __all__ = [
     "FAILED_FITNESS",
     "Encoding",
     "EvaluationSpec",
+    "OpenLoopSwimmer",
     "Pose",
     "Results",
     "Scenario",
@@ -38,4 +42,5 @@ __all__ = [
     "SpecError",
     "__version__",
     "evaluate",
+    "open_loop_swimmer",
 ]

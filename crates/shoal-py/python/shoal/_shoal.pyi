@@ -58,6 +58,9 @@ class Scenario:
         """Time step, s."""
     @property
     def environment(self) -> str: ...
+    @property
+    def swimmer(self) -> str:
+        """The swimmer and its controller as RON text (the ``swimmer:`` field)."""
     def starts(self) -> List[Tuple[Tuple[float, float], float]]:
         """``[((x, y), heading), ...]``, m and rad."""
     def with_runs(self, runs: int) -> Scenario: ...
@@ -169,6 +172,35 @@ class Simulation:
         max_speed: float = 2.0,
     ) -> npt.NDArray[np.uint8]:
         """``(height, width, 3)`` RGB image; ``view`` m wide."""
+
+class OpenLoopSwimmer:
+    """A triangle or soft body driven open loop (``Simulation.set_drive``), all drives zero."""
+
+    @property
+    def ron(self) -> str:
+        """The swimmer as RON text (a scenario's ``swimmer:`` field)."""
+    @property
+    def kind(self) -> str:
+        """``"Triangle"`` or ``"SoftBody"``."""
+    @property
+    def actuated_edges(self) -> int:
+        """Actuated edges, in drive order."""
+    @property
+    def sensors(self) -> int:
+        """Sensor vertices."""
+    @property
+    def base_lengths(self) -> List[float]:
+        """Base rest length of each actuated edge, m."""
+    @property
+    def angular_frequency(self) -> float:
+        """Angular frequency of the shared stroke, rad/s."""
+    @property
+    def start_time(self) -> float:
+        """Unactuated warm-up, s."""
+
+def open_loop_swimmer(swimmer: str, origin: str = "<swimmer>") -> OpenLoopSwimmer:
+    """The swimmer of RON text ``swimmer`` with its controller replaced by open-loop drives;
+    raises ``ScenarioError`` for unreadable text or a refused body, ``ValueError`` for a jet."""
 
 def measure_names() -> List[str]: ...
 def evaluate_raw(

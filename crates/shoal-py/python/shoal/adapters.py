@@ -104,8 +104,10 @@ def neat_eval_genomes(
     drives a ``SwimmerEnv`` from ``make_env()`` for ``episodes`` episodes (seeds ``seed``,
     ``seed + 1``, ...; the same for every genome), and its fitness is the mean return.
 
-    The network reads the 11 observations and gives 4 outputs, clipped to ``[-1, 1]`` as the
-    action (use ``activation_default = tanh``; ``num_inputs = 11``, ``num_outputs = 4``).
+    The network reads the observation and gives the action, its outputs clipped to
+    ``[-1, 1]`` (use ``activation_default = tanh``; ``num_inputs`` = the observation's size,
+    ``num_outputs`` = the action's: 10 and 4 for the triangle in an env made with
+    ``max_actuated_edges=2, max_sensors=2``).
     ``threads`` > 1 runs genomes in Python threads, one env each: the physics steps release
     the GIL, so they overlap while the networks take turns.
     """

@@ -1,4 +1,4 @@
-"""Gymnasium environments of the paper's triangular swimmer.
+"""Gymnasium environments of shoal's swimmers: the paper's triangle, or any soft body.
 
 ``import shoal.gym`` registers:
 
@@ -8,64 +8,90 @@
 
 (or ``gymnasium.make("shoal.gym:shoal/Swimmer-v0")`` imports it for you.)
 
+The swimmer is the paper's triangle unless ``swimmer=`` gives another: a ``Triangle(...)`` or
+``SoftBody(...)`` swimmer as RON text (a scenario's ``swimmer:`` field, ``Encoding.decode``'s
+output) or a ``Scenario`` (its swimmer is taken). Its controller is replaced: the env drives
+every actuated edge itself (``shoal.open_loop_swimmer``).
+
 Both run the swimmer in the reduced environment (``OpenWater()``, a patch of particle water that
 follows the swimmer) unless ``environment=`` gives another (RON, e.g. ``"Drag(density: 1.0)"``
 for a fast particle-free stand-in). One env step is ``steps_per_action`` physics steps of
-1 ms (40 by default: 0.04 s, as MuJoCo's Swimmer). ``reset`` runs the pacemaker's unactuated
-warm-up (0.7 s) so that every action acts. An episode is truncated after
-``max_episode_steps`` env steps.
+1 ms (40 by default: 0.04 s, as MuJoCo's Swimmer). ``reset`` runs the swimmer's unactuated
+warm-up (its rhythm's ``start_time``, 0.7 s by default) so that every action acts. An episode
+is truncated after ``max_episode_steps`` env steps.
 
-Action, ``Box(-1, 1, (4,))``: the stroke of the two actuated sides, as the paper's sensor
-controllers set it, held for the env step: ``[amplitude_left, amplitude_right, phase_left,
-phase_right]``, amplitude = 0.35 (a + 1) m (0 to 0.7 m), phase = pi a rad, on the shared
-90 rad/s pacemaker (rest length = 2 m + amplitude sin(90 t + phase)).
+Fixed spaces for bodies of any size: ``E = max_actuated_edges`` (16 by default) and
+``S = max_sensors`` (16 by default) slots; a body fills the first ``k <= E`` edge slots (its
+actuated edges in edge order; the triangle: left, right) and the first ``m <= S`` sensor slots
+(its sensors in order; the triangle: back-left, back-right). Unused slots read 0 and their
+actions are ignored. A body with more actuated edges or sensors than slots is refused
+(``ValueError``). ``info["action_mask"]`` and ``info["observation_mask"]`` (bool arrays, in
+every ``reset`` and ``step`` info; also ``env.action_mask``, ``env.observation_mask``) say
+which entries are the body's.
 
-Observation, ``Box(OBS_LOW, OBS_HIGH, (11,), float32)``:
+Action, ``Box(-1, 1, (2E,))``: the stroke of each actuated edge, held for the env step:
+``[amplitude_0 .. amplitude_{E-1}, phase_0 .. phase_{E-1}]``, amplitude = 0.175 (a + 1) times
+the edge's base rest length (0 to 0.35 of it; the triangle's 2 m sides: 0 to 0.7 m), phase =
+pi a rad, on the swimmer's shared pacemaker (90 rad/s by default): rest length = base +
+amplitude sin(omega t + phase).
 
-====  =========================================================================  =====
-0-1   sensor readings: distance of the back-left, back-right node to the source    m
-2-4   side lengths: left, right, back                                              m
-5-6   centroid velocity in the body frame: forward, leftward                       m/s
-7-8   cos, sin of the heading relative to the goal direction (the source; for     -
-      ``Swimmer-v0``, whose source is a beacon 50 m ahead, the start heading)
-9-10  sin, cos of the pacemaker phase (90 t rad)                                   -
-====  =========================================================================  =====
+Observation, ``Box(low, high, (S + E + 6,), float32)``:
 
-Every body gets these fixed spaces: this environment is the triangle only (soft bodies are
-evaluated through ``shoal.evaluate`` and their encodings instead).
+=============  ==============================================================  =====
+0 .. S-1       sensor readings: distance of each sensor vertex to the source     m
+S .. S+E-1     lengths of the actuated edges                                     m
+S+E, S+E+1     centroid velocity in the body frame: forward, leftward            m/s
+S+E+2, +3      cos, sin of the heading relative to the goal direction (the       -
+               source; for ``Swimmer-v0``, whose source is a beacon 50 m ahead,
+               the start heading)
+S+E+4, +5      sin, cos of the pacemaker phase (omega t rad)                     -
+=============  ==============================================================  =====
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, Optional, Tuple, Union
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ._shoal import Scenario, Simulation, SimulationError
+from ._shoal import OpenLoopSwimmer, Scenario, Simulation, SimulationError, open_loop_swimmer
 
-#: Amplitude range of the action, m (the gait encoding's default bounds).
-MAX_AMPLITUDE = 0.7
-#: The default pacemaker's angular frequency, rad/s, and unactuated warm-up, s.
-OMEGA = 90.0
-WARMUP_S = 0.7
+#: Largest stroke amplitude of an action, as a fraction of the edge's base rest length (the
+#: triangle's 0.7 m of its 2 m sides: the gait encoding's default bound).
+MAX_AMPLITUDE_FRACTION = 0.35
 DT = 0.001
-#: Bounds of the observation: wide enough for any run the guard lets go on (sensors up to
-#: 10 km, sides up to 100 m, speeds up to 100 m/s), finite so that agents can normalise.
-OBS_LOW = np.array([0, 0, 0, 0, 0, -100, -100, -1, -1, -1, -1], dtype=np.float32)
-OBS_HIGH = np.array([1e4, 1e4, 100, 100, 100, 100, 100, 1, 1, 1, 1], dtype=np.float32)
+#: Default slots for actuated edges and sensors.
+MAX_ACTUATED_EDGES = 16
+MAX_SENSORS = 16
+#: The paper's triangle, driven open loop.
+TRIANGLE = "Triangle(control: OpenLoop(amplitude_left: 0.0, amplitude_right: 0.0, phase_left: 0.0, phase_right: 0.0))"
+# Bounds of the observation: wide enough for any run the guard lets go on (sensors up to
+# 10 km, edges up to 100 m, speeds up to 100 m/s), finite so that agents can normalise.
+SENSOR_HIGH, LENGTH_HIGH, SPEED_HIGH = 1e4, 100.0, 100.0
 
 
-def _scenario(environment: str, center, heading: float, source) -> Scenario:
+def observation_bounds(max_actuated_edges: int, max_sensors: int) -> Tuple[np.ndarray, np.ndarray]:
+    """``(low, high)`` of the observation for these slot counts (float32)."""
+    low = np.concatenate(
+        [np.zeros(max_sensors + max_actuated_edges), [-SPEED_HIGH] * 2, [-1.0] * 4]
+    ).astype(np.float32)
+    high = np.concatenate(
+        [[SENSOR_HIGH] * max_sensors, [LENGTH_HIGH] * max_actuated_edges, [SPEED_HIGH] * 2, [1.0] * 4]
+    ).astype(np.float32)
+    return low, high
+
+
+def _scenario(environment: str, swimmer: str, center, heading: float, source) -> Scenario:
     cx, cy = (float(v) for v in center)
     sx, sy = (float(v) for v in source)
     return Scenario.from_ron(
         f"""(
     description: "shoal.gym SwimmerEnv",
     environment: {environment},
-    swimmer: Triangle(control: OpenLoop(amplitude_left: 0.0, amplitude_right: 0.0, phase_left: 0.0, phase_right: 0.0)),
+    swimmer: {swimmer},
     source: ({sx!r}, {sy!r}),
     starts: List([(center: ({cx!r}, {cy!r}), heading: {float(heading)!r})]),
     duration: 1000000.0,
@@ -77,16 +103,21 @@ def _scenario(environment: str, center, heading: float, source) -> Scenario:
 
 
 class SwimmerEnv(gym.Env):
-    """The paper's triangle as a Gymnasium environment (see the module's documentation).
+    """A triangle or soft body as a Gymnasium environment (see the module's documentation).
 
     Args:
         task: ``"forward"`` or ``"chemotaxis"``.
+        swimmer: the body: ``None`` (the paper's triangle), a ``Triangle(...)`` or
+            ``SoftBody(...)`` swimmer as RON text, or a ``Scenario`` whose swimmer to take.
+        max_actuated_edges: action and observation slots for actuated edges (``E``).
+        max_sensors: observation slots for sensor readings (``S``).
         environment: the environment as RON (default ``"OpenWater()"``, the reduced one).
         steps_per_action: physics steps (1 ms) per env step.
         max_episode_steps: env steps before truncation.
         render_mode: ``None`` or ``"rgb_array"`` (an ``(H, W, 3) uint8`` frame; no display).
         render_size: ``(width, height)`` of frames, px; ``render_view``: their width, m.
-        ctrl_cost: weight of ``- sum(action**2)`` in the reward (0 by default).
+        ctrl_cost: weight of ``- sum(action**2)`` over the body's entries in the reward (0 by
+            default).
         start_distance: range of the start's distance to the source, m (chemotaxis).
         arrive_distance: distance to the source that ends a chemotaxis episode, m.
     """
@@ -96,6 +127,9 @@ class SwimmerEnv(gym.Env):
     def __init__(
         self,
         task: str = "forward",
+        swimmer: Union[None, str, Scenario] = None,
+        max_actuated_edges: int = MAX_ACTUATED_EDGES,
+        max_sensors: int = MAX_SENSORS,
         environment: str = "OpenWater()",
         steps_per_action: int = 40,
         max_episode_steps: int = 250,
@@ -112,7 +146,27 @@ class SwimmerEnv(gym.Env):
             raise ValueError(f"render_mode = {render_mode!r}: must be None or 'rgb_array'")
         if steps_per_action < 1 or max_episode_steps < 1:
             raise ValueError("steps_per_action and max_episode_steps must be at least 1")
+        if int(max_actuated_edges) != max_actuated_edges or max_actuated_edges < 1:
+            raise ValueError(f"max_actuated_edges = {max_actuated_edges!r}: must be an integer >= 1")
+        if int(max_sensors) != max_sensors or max_sensors < 0:
+            raise ValueError(f"max_sensors = {max_sensors!r}: must be an integer >= 0")
+        if isinstance(swimmer, Scenario):
+            swimmer = swimmer.swimmer
+        body = open_loop_swimmer(TRIANGLE if swimmer is None else swimmer, "swimmer")
+        if body.actuated_edges > max_actuated_edges:
+            raise ValueError(
+                f"swimmer: {body.actuated_edges} actuated edges, more than "
+                f"max_actuated_edges = {max_actuated_edges}: give a larger max_actuated_edges"
+            )
+        if body.sensors > max_sensors:
+            raise ValueError(
+                f"swimmer: {body.sensors} sensors, more than max_sensors = {max_sensors}: "
+                "give a larger max_sensors"
+            )
         self.task = task
+        self.body: OpenLoopSwimmer = body
+        self.max_actuated_edges = E = int(max_actuated_edges)
+        self.max_sensors = S = int(max_sensors)
         self.environment = environment
         self.steps_per_action = int(steps_per_action)
         self.max_episode_steps = int(max_episode_steps)
@@ -122,13 +176,22 @@ class SwimmerEnv(gym.Env):
         self.ctrl_cost = ctrl_cost
         self.start_distance = start_distance
         self.arrive_distance = arrive_distance
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
-        self.observation_space = spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
+        k, m = body.actuated_edges, body.sensors
+        self._k, self._m = k, m
+        self._base = np.asarray(body.base_lengths, dtype=np.float64)
+        edges = np.arange(E) < k
+        #: Which action entries drive the body (amplitudes, then phases), bool ``(2E,)``.
+        self.action_mask = np.concatenate([edges, edges])
+        #: Which observation entries are the body's, bool ``(S + E + 6,)``.
+        self.observation_mask = np.concatenate([np.arange(S) < m, edges, np.ones(6, dtype=bool)])
+        self._low, self._high = observation_bounds(E, S)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2 * E,), dtype=np.float32)
+        self.observation_space = spaces.Box(self._low, self._high, dtype=np.float32)
+        self._warmup_steps = round(body.start_time / DT)
         # Check the environment text once, here, rather than at the first reset.
-        _scenario(environment, (0.0, 0.0), 0.0, (10.0, 0.0))
+        _scenario(environment, body.ron, (0.0, 0.0), 0.0, (10.0, 0.0))
         self._sim: Optional[Simulation] = None
         self._t = 0
-        self._goal_heading = 0.0
 
     def _observation(self) -> np.ndarray:
         sim = self._sim
@@ -139,23 +202,26 @@ class SwimmerEnv(gym.Env):
         sx, sy = sim.source
         goal = math.atan2(sy - pose.center[1], sx - pose.center[0])
         rel = h - goal
-        phase = OMEGA * sim.time
-        lengths = sim.edge_lengths()
-        obs = np.array(
-            [
-                *sim.sensors,
-                *lengths[:3],
-                vx * c + vy * s,
-                -vx * s + vy * c,
-                math.cos(rel),
-                math.sin(rel),
-                math.sin(phase),
-                math.cos(phase),
-            ],
-            dtype=np.float32,
+        phase = self.body.angular_frequency * sim.time
+        S, E = self.max_sensors, self.max_actuated_edges
+        obs = np.zeros(S + E + 6, dtype=np.float32)
+        obs[: self._m] = sim.sensors
+        obs[S : S + self._k] = sim.edge_lengths()[self._actuated]
+        obs[S + E :] = (
+            vx * c + vy * s,
+            -vx * s + vy * c,
+            math.cos(rel),
+            math.sin(rel),
+            math.sin(phase),
+            math.cos(phase),
         )
         # Clipped into the space (a run escaping these bounds is stopped by the guard first).
-        return np.clip(obs, OBS_LOW, OBS_HIGH)
+        return np.clip(obs, self._low, self._high)
+
+    def _info(self, **values: Any) -> Dict[str, Any]:
+        return dict(
+            values, action_mask=self.action_mask.copy(), observation_mask=self.observation_mask.copy()
+        )
 
     def _distance(self) -> float:
         (x, y), (sx, sy) = self._sim.pose.center, self._sim.source
@@ -176,28 +242,33 @@ class SwimmerEnv(gym.Env):
             center = (d * math.cos(bearing), d * math.sin(bearing))
             source = (0.0, 0.0)
         self._start_heading = heading
-        self._sim = _scenario(self.environment, center, heading, source).simulation(0)
-        self._sim.step(round(WARMUP_S / DT))
+        self._sim = _scenario(self.environment, self.body.ron, center, heading, source).simulation(0)
+        self._actuated = np.asarray(self._sim.actuated_edges, dtype=np.intp)
+        if self._warmup_steps:
+            self._sim.step(self._warmup_steps)
         self._t = 0
-        return self._observation(), {"distance": self._distance(), "time": self._sim.time}
+        return self._observation(), self._info(distance=self._distance(), time=self._sim.time)
 
     def step(self, action):
         if self._sim is None:
             raise RuntimeError("call reset() before step()")
         a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        amp = 0.5 * MAX_AMPLITUDE * (a[:2] + 1.0)
-        phase = math.pi * a[2:]
-        self._sim.set_drive([(float(amp[0]), float(phase[0])), (float(amp[1]), float(phase[1]))])
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action shape {a.shape}: must be {self.action_space.shape}")
+        # Only the body's slots act; the padding is ignored.
+        k, E = self._k, self.max_actuated_edges
+        amp = 0.5 * MAX_AMPLITUDE_FRACTION * (a[:k] + 1.0) * self._base
+        phase = math.pi * a[E : E + k]
+        self._sim.set_drive([(float(x), float(p)) for x, p in zip(amp, phase)])
         before = self._sim.pose.center
         d_before = self._distance()
-        info: Dict[str, Any] = {}
         try:
             self._sim.step(self.steps_per_action)
         except SimulationError as e:
             # The run stopped (unstable or past a limit): end the episode, say why.
             self._t += 1
-            info["failed"] = str(e)
-            return np.zeros(11, dtype=np.float32), 0.0, True, False, info
+            obs = np.zeros(self.observation_space.shape, dtype=np.float32)
+            return obs, 0.0, True, False, self._info(failed=str(e))
         self._t += 1
         after = self._sim.pose.center
         if self.task == "forward":
@@ -207,9 +278,9 @@ class SwimmerEnv(gym.Env):
         else:
             reward = d_before - self._distance()
             terminated = self._distance() < self.arrive_distance
-        reward -= self.ctrl_cost * float(np.sum(a * a))
+        reward -= self.ctrl_cost * float(np.sum(a[self.action_mask] ** 2))
         truncated = self._t >= self.max_episode_steps and not terminated
-        info.update(distance=self._distance(), time=self._sim.time)
+        info = self._info(distance=self._distance(), time=self._sim.time)
         return self._observation(), float(reward), terminated, truncated, info
 
     def render(self):
