@@ -44,10 +44,25 @@ def test_pycma_drives_it(drag_spec):
 
 def test_evotorch_problem(drag_spec):
     pytest.importorskip("evotorch")  # heavy (torch): not among the CI's test tools
+    import torch
     from evotorch.algorithms import SNES
     from shoal.adapters import evotorch_problem
 
-    problem = evotorch_problem(drag_spec.with_duration(0.5))
+    spec = drag_spec.with_duration(0.5)
+    problem = evotorch_problem(spec, seed=5)
+    assert problem.senses == ["max"] and problem.solution_length == spec.genome_length
     searcher = SNES(problem, stdev_init=0.1, popsize=4)
     searcher.step()
-    assert len(searcher.population) == 4
+    searcher.step()
+    pop = searcher.population
+    assert len(pop) == 4 and pop.values.dtype == torch.float64
+    # Each batch is one shoal.evaluate call: the same numbers, bit for bit.
+    x = pop.values.detach().cpu().numpy()
+    assert np.array_equal(pop.evals[:, 0].cpu().numpy(), shoal.evaluate(x, spec).fitness)
+    # A failed genome scores FAILED_FITNESS, the worst value under "max".
+    batch = problem.generate_batch(2)
+    bad = torch.tensor(np.stack([x[0], np.full(spec.genome_length, np.nan)]))
+    batch.set_values(bad)
+    problem.evaluate(batch)
+    f = batch.evals[:, 0].cpu().numpy()
+    assert f[1] == shoal.FAILED_FITNESS and f[0] == pop.evals[0, 0].item()
