@@ -71,7 +71,8 @@ def evotorch_problem(
     """An EvoTorch ``Problem`` maximising ``spec``'s fitness over genomes within its bounds;
     ``_evaluate_batch`` evaluates the whole batch in one ``shoal.evaluate`` call. Extra keyword
     arguments go to ``Problem`` (e.g. ``num_actors`` to split batches over Ray actors, each of
-    which then calls ``shoal.evaluate`` on its share). Needs ``evotorch`` (and torch)."""
+    which then calls ``shoal.evaluate`` on its share). Needs ``evotorch`` and torch (evotorch
+    0.6.1 imports with torch 2.10, not with 2.16, which dropped ``torch.jit.script``)."""
     import torch
     from evotorch import Problem
 
