@@ -123,6 +123,19 @@ def test_the_triangle_fills_two_slots_of_the_padded_spaces():
     assert np.array_equal(env.step(env.action_space.sample())[4]["action_mask"], am)
 
 
+def test_open_loop_swimmer_describes_the_body_the_env_drives():
+    sq = shoal.open_loop_swimmer(SQUARE)
+    assert (sq.kind, sq.actuated_edges, sq.sensors) == ("SoftBody", 2, 2)
+    # Base rest lengths default to the built lengths (the 2 m sides); the default rhythm.
+    assert sq.base_lengths == [2.0, 2.0]
+    assert sq.angular_frequency == 90.0 and abs(sq.start_time - 0.7) < 1e-6
+    # The controller given is replaced by zero drives; the body is kept.
+    again = shoal.open_loop_swimmer(sq.ron)
+    assert "amplitude: 0.0" in sq.ron and again.ron == sq.ron
+    tri = shoal.open_loop_swimmer("Triangle(control: Chemotaxis(SwimmerB))")
+    assert (tri.kind, tri.base_lengths) == ("Triangle", [2.0, 2.0]) and "OpenLoop" in tri.ron
+
+
 def test_check_env_with_a_four_vertex_soft_body():
     env = SwimmerEnv(swimmer=SQUARE, render_mode="rgb_array", **FAST)
     assert env.body.kind == "SoftBody"

@@ -75,7 +75,7 @@ impl SwimmerSpec {
             SwimmerSpec::Triangle {
                 body, pacemaker, ..
             } => Some(SwimmerSpec::Triangle {
-                body: body.clone(),
+                body: *body,
                 pacemaker: *pacemaker,
                 control: TriangleControl::OpenLoop(SideDrive::default()),
             }),
