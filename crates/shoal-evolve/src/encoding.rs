@@ -10,6 +10,7 @@
 
 use crate::body::BodyEncoding;
 use crate::error::{invalid, EvolveResult};
+use crate::jet::JetEncoding;
 use serde::{Deserialize, Serialize};
 use shoal_env::SwimmerSpec;
 use shoal_swimmers::triangle::TriangleSwimmerDef;
@@ -49,6 +50,8 @@ pub enum Encoding {
     Ctrnn(CtrnnEncoding),
     /// A body and its oscillators, evolved together.
     BodyAndOscillators(BodyOscillatorEncoding),
+    /// The jet swimmer's chamber geometry, motor limit and stroke.
+    Jet(JetEncoding),
 }
 
 impl Encoding {
@@ -59,6 +62,7 @@ impl Encoding {
             Encoding::SensorController(e) => e.genes(),
             Encoding::Ctrnn(e) => e.genes(),
             Encoding::BodyAndOscillators(e) => e.genes(),
+            Encoding::Jet(e) => e.genes(),
         }
     }
 
@@ -97,6 +101,7 @@ impl Encoding {
                 }
             }
             Encoding::BodyAndOscillators(e) => e.body.validate()?,
+            Encoding::Jet(e) => e.validate()?,
         }
         Ok(())
     }
@@ -132,16 +137,22 @@ impl Encoding {
             Encoding::SensorController(e) => Ok(e.decode(&mut r)),
             Encoding::Ctrnn(e) => Ok(e.decode(&mut r)),
             Encoding::BodyAndOscillators(e) => e.decode(&mut r),
+            Encoding::Jet(e) => Ok(e.decode(&mut r)),
         }
     }
 
-    /// The genome of `spec`, for the invertible encodings (gait, sensor controller, CTRNN) when
-    /// `spec` has the encoding's body and controller form; `None` otherwise. Genes decoded from
-    /// a genome within bounds encode back to the same genome up to f32 rounding (genomes are
-    /// f64, swimmers f32).
+    /// The genome of `spec`, for the invertible encodings (gait, sensor controller, CTRNN, jet)
+    /// when `spec` has the encoding's body and controller form; `None` otherwise. Genes decoded
+    /// from a genome within bounds encode back to the same genome up to f32 rounding (genomes
+    /// are f64, swimmers f32; the jet's `chambers` gene comes back as the middle of its
+    /// interval).
     pub fn encode(&self, spec: &SwimmerSpec) -> Option<Vec<f64>> {
-        let SwimmerSpec::SoftBody { body, controller } = spec else {
-            return None;
+        let (body, controller) = match (self, spec) {
+            (Encoding::Jet(e), SwimmerSpec::Jet { body, controller }) => {
+                return e.encode(body, controller)
+            }
+            (_, SwimmerSpec::SoftBody { body, controller }) => (body, controller),
+            _ => return None,
         };
         let genes = match (self, controller) {
             (Encoding::Gait(e), SoftController::Oscillators(o)) if *body == e.body => e.encode(o),

@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 use shoal_env::{
     EnvironmentDef, Scenario, Simulation, Start, Starts, StepSettings, Swimmer, SwimmerSpec,
 };
-use shoal_rigid::{BodyHandle, JointHandle};
+use shoal_rigid::{BodyHandle, JointHandle, World};
+use shoal_swimmers::jet::{LEFT, MIDDLE, RIGHT};
 use std::time::Instant;
 
 fn default_environment() -> EnvironmentDef {
@@ -166,6 +167,20 @@ impl EvaluationSpec {
         );
         scenario.description = "evaluation spec check".into();
         scenario.validate()?;
+        // A jet's genes reach the scenario's own checks (stroke rate against the step, the
+        // water sized from the swimmer): every corner of the bounds box must pass them.
+        if let Encoding::Jet(e) = &self.encoding {
+            for corner in e.corners() {
+                scenario.swimmer = self.encoding.decode(&corner)?;
+                scenario.validate().map_err(|err| {
+                    invalid(
+                        "encoding",
+                        &corner,
+                        format!("bounds give a jet the scenario refuses at this corner: {err}"),
+                    )
+                })?;
+            }
+        }
         Ok(())
     }
 
@@ -279,39 +294,97 @@ fn run_swimmer(
     Ok(out)
 }
 
-/// The actuated springs of a swimmer with their two nodes.
-fn actuated_springs(swimmer: &Swimmer) -> Vec<(JointHandle, BodyHandle, BodyHandle)> {
+/// A swimmer's actuator, for the work it does: an actuated spring between two nodes, or a
+/// chamber motor between two triangles.
+#[derive(Clone, Copy)]
+enum Actuator {
+    Spring {
+        joint: JointHandle,
+        a: BodyHandle,
+        b: BodyHandle,
+    },
+    Motor {
+        joint: JointHandle,
+        a: BodyHandle,
+        b: BodyHandle,
+    },
+}
+
+/// The actuators of a swimmer.
+fn actuators(swimmer: &Swimmer) -> Vec<Actuator> {
     match swimmer {
         Swimmer::SoftBody(s) => s
             .actuated
             .iter()
             .map(|&e| {
                 let edge = s.def.edges[e];
-                (
-                    s.body.springs[e],
-                    s.body.nodes[edge.a],
-                    s.body.nodes[edge.b],
-                )
+                Actuator::Spring {
+                    joint: s.body.springs[e],
+                    a: s.body.nodes[edge.a],
+                    b: s.body.nodes[edge.b],
+                }
             })
             .collect(),
         Swimmer::Triangle { swimmer, .. } => [0, 1]
             .map(|e| {
                 let edge = swimmer.def.edges[e];
-                (
-                    swimmer.body.springs[e],
-                    swimmer.body.nodes[edge.a],
-                    swimmer.body.nodes[edge.b],
-                )
+                Actuator::Spring {
+                    joint: swimmer.body.springs[e],
+                    a: swimmer.body.nodes[edge.a],
+                    b: swimmer.body.nodes[edge.b],
+                }
             })
             .to_vec(),
-        Swimmer::Jet { .. } => vec![],
+        // Each chamber hinge's motor turns the side triangle against the middle one.
+        Swimmer::Jet { swimmer, .. } => [LEFT, RIGHT]
+            .into_iter()
+            .zip(swimmer.chamber_joints)
+            .map(|(side, joint)| Actuator::Motor {
+                joint,
+                a: swimmer.triangles[MIDDLE],
+                b: swimmer.triangles[side],
+            })
+            .collect(),
+    }
+}
+
+impl Actuator {
+    /// What the actuator does work along: its two nodes' positions (a spring), or its two
+    /// bodies' angles, in `x` (a motor).
+    fn state(&self, world: &World) -> (Vec2, Vec2) {
+        match *self {
+            Actuator::Spring { a, b, .. } => (world.body(a).position(), world.body(b).position()),
+            Actuator::Motor { a, b, .. } => (
+                Vec2::splat(world.body(a).angle()),
+                Vec2::splat(world.body(b).angle()),
+            ),
+        }
+    }
+
+    /// The work it did over the last step, J, from its state before it: `F · (Δx_b − Δx_a)`
+    /// for a spring (`F` its reaction force on `b`), `τ (Δθ_b − Δθ_a)` for a motor (`τ` its
+    /// torque on `b`). `inv_dt` is the inverse of the last rigid (sub-)step, over which the
+    /// joint's impulse was applied.
+    fn work(&self, world: &World, before: (Vec2, Vec2), now: (Vec2, Vec2), inv_dt: f32) -> f64 {
+        match *self {
+            Actuator::Spring { joint, .. } => {
+                let f = world.joint(joint).reaction_force(inv_dt);
+                f.dot((now.1 - before.1) - (now.0 - before.0)) as f64
+            }
+            Actuator::Motor { joint, .. } => {
+                let torque = world
+                    .joint(joint)
+                    .as_revolute()
+                    .map_or(0.0, |r| r.motor_torque(inv_dt));
+                (torque * ((now.1.x - before.1.x) - (now.0.x - before.0.x))) as f64
+            }
+        }
     }
 }
 
 /// Runs `steps` steps measuring the pose every step and, when asked, the actuator work:
-/// per step and actuated spring, `max(0, F_b · (Δx_b − Δx_a))`, with `F_b` the joint's
-/// reaction force on node `b` over the step and `Δx` the nodes' displacements over it. A wall
-/// contact ends the run as `walls` says.
+/// per step and actuator, the positive part of [`Actuator::work`]. A wall contact ends the run
+/// as `walls` says.
 fn run_one(
     sim: &mut Simulation,
     steps: u64,
@@ -321,26 +394,20 @@ fn run_one(
     let start = sim.pose();
     let source = sim.source();
     let dt = sim.settings().dt;
-    let springs = if needs_work {
-        actuated_springs(sim.swimmer())
+    let actuators = if needs_work {
+        actuators(sim.swimmer())
     } else {
         vec![]
     };
+    // Joint impulses are those of the step's last rigid sub-step.
+    let inv_dt = sim.rigid_substeps() as f32 / dt;
     let mass: f64 = sim
         .swimmer()
         .bodies()
         .iter()
         .map(|&b| sim.world().body(b).mass() as f64)
         .sum();
-    let mut last: Vec<(Vec2, Vec2)> = springs
-        .iter()
-        .map(|&(_, a, b)| {
-            (
-                sim.world().body(a).position(),
-                sim.world().body(b).position(),
-            )
-        })
-        .collect();
+    let mut last: Vec<(Vec2, Vec2)> = actuators.iter().map(|a| a.state(sim.world())).collect();
     let mut work = 0.0f64;
     let mut distance_sum = 0.0f64;
     let mut run = |sim: &mut Simulation| -> EvolveResult<()> {
@@ -348,15 +415,10 @@ fn run_one(
             sim.step()?;
             let here = sim.pose().center.distance(source) as f64;
             distance_sum += here;
-            for (k, &(j, a, b)) in springs.iter().enumerate() {
-                let (pa, pb) = (
-                    sim.world().body(a).position(),
-                    sim.world().body(b).position(),
-                );
-                let f = sim.world().joint(j).reaction_force(1.0 / dt);
-                let dw = f.dot((pb - last[k].1) - (pa - last[k].0)) as f64;
-                work += dw.max(0.0);
-                last[k] = (pa, pb);
+            for (k, a) in actuators.iter().enumerate() {
+                let now = a.state(sim.world());
+                work += a.work(sim.world(), last[k], now, inv_dt).max(0.0);
+                last[k] = now;
             }
             if let Some(time) = sim.wall_contact().first {
                 match walls {

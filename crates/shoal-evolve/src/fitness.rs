@@ -63,7 +63,8 @@ pub struct Measures {
     pub mean_source_distance: f64,
     /// Final distance from the centre to the source, m.
     pub final_source_distance: f64,
-    /// Positive work of the actuated edges' springs, J (see `docs/evolution.md`).
+    /// Positive work of the actuators (actuated springs, the jet's chamber motors), J (see
+    /// `docs/evolution.md`).
     pub actuator_work: f64,
     /// Mass of the swimmer, kg.
     pub mass: f64,

@@ -11,6 +11,7 @@ pub mod encoding;
 pub mod error;
 pub mod evaluate;
 pub mod fitness;
+pub mod jet;
 pub mod mu_lambda;
 pub mod run;
 
@@ -24,6 +25,7 @@ pub use evaluate::{
     evaluate, evaluate_batch, evaluate_batch_seeded, evaluate_swimmer, Evaluation, EvaluationSpec,
     Status, Walls,
 };
+pub use jet::JetEncoding;
 pub use fitness::{Fitness, Measures, SourceDistance, FAILED_FITNESS};
 pub use mu_lambda::MuLambda;
 pub use run::{evolve, Checkpoint, GenerationRow, Optimiser, RunDef};

@@ -89,7 +89,10 @@ pub struct JetSwimmer {
 }
 
 impl JetSwimmerDef {
-    fn validate(&self) -> SwimmerResult<()> {
+    /// Checks the definition as [`JetSwimmerDef::build`] does: every size positive and finite,
+    /// the base narrower than two long sides, the vertex circles narrower than the base, the
+    /// three triangles and two chambers within a half-turn, a negative collision group.
+    pub fn validate(&self) -> SwimmerResult<()> {
         for (field, v) in [
             ("JetSwimmerDef.long_side", self.long_side),
             ("JetSwimmerDef.base_width", self.base_width),
@@ -380,5 +383,43 @@ impl JetController {
             revolute.set_motor_speed(sign[k] * (feed_forward + correction))?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(def: JetSwimmerDef) -> String {
+        def.validate().unwrap_err().to_string()
+    }
+
+    #[test]
+    fn impossible_geometries_are_refused_naming_the_field() {
+        JetSwimmerDef::default().validate().unwrap();
+        let d = JetSwimmerDef::default();
+        for base_width in [6.0, 7.0] {
+            let e = refused(JetSwimmerDef { base_width, ..d });
+            assert!(e.contains("JetSwimmerDef.base_width"), "{e}");
+        }
+        let e = refused(JetSwimmerDef {
+            vertex_diameter: 0.3,
+            ..d
+        });
+        assert!(e.contains("JetSwimmerDef.vertex_diameter"), "{e}");
+        let e = refused(JetSwimmerDef {
+            rest_spacing: 1.5,
+            ..d
+        });
+        assert!(e.contains("JetSwimmerDef.rest_spacing"), "{e}");
+        for long_side in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            let e = refused(JetSwimmerDef { long_side, ..d });
+            assert!(e.contains("JetSwimmerDef.long_side"), "{e}");
+        }
+        let e = refused(JetSwimmerDef {
+            collision_group: 0,
+            ..d
+        });
+        assert!(e.contains("JetSwimmerDef.collision_group"), "{e}");
     }
 }

@@ -1,0 +1,191 @@
+//! The jet swimmer as a genome: the paper's genes run the paper's jet bit for bit, every corner
+//! of the default bounds box builds and runs, and jet encodings go through evaluation specs,
+//! batch evaluation and evolution runs like the others.
+
+use glam::Vec2;
+use shoal_env::{EnvironmentDef, Scenario, Simulation, Start, Starts, Swimmer, SwimmerSpec};
+use shoal_evolve::{
+    evaluate_batch, evolve, Encoding, EvaluationSpec, JetEncoding, RunDef, Status,
+};
+use shoal_swimmers::jet::{JetController, JetSwimmerDef};
+
+fn spec(encoding: Encoding, environment: EnvironmentDef, duration: f64) -> EvaluationSpec {
+    EvaluationSpec {
+        encoding,
+        environment,
+        source: Vec2::ZERO,
+        starts: Starts::List(vec![Start {
+            center: Vec2::new(0.5, -0.25),
+            heading: 0.4,
+        }]),
+        duration,
+        step: Default::default(),
+        fitness: Default::default(),
+        seed: 3,
+        walls: Default::default(),
+    }
+}
+
+/// Every body's position, angle and velocities, as bits.
+fn state_bits(sim: &Simulation) -> Vec<u32> {
+    let w = sim.world();
+    sim.swimmer()
+        .bodies()
+        .iter()
+        .flat_map(|&b| {
+            let body = w.body(b);
+            let (p, v) = (body.position(), body.linear_velocity());
+            [p.x, p.y, body.angle(), v.x, v.y, body.angular_velocity()].map(f32::to_bits)
+        })
+        .collect()
+}
+
+fn simulation(s: &EvaluationSpec, swimmer: SwimmerSpec) -> Simulation {
+    let scenario: Scenario = s.scenario(swimmer, s.seed);
+    scenario.validate().unwrap();
+    scenario.simulation(0).unwrap()
+}
+
+#[test]
+fn the_papers_genes_run_the_papers_jet_bit_for_bit() {
+    let encoding = Encoding::Jet(JetEncoding::paper());
+    let by_hand = SwimmerSpec::Jet {
+        body: JetSwimmerDef::default(),
+        controller: JetController::default(),
+    };
+    let genes = [
+        3.0,
+        0.3f32 as f64,
+        (std::f32::consts::PI / 12.0) as f64,
+        500.0,
+        45.0,
+        0.9f32 as f64,
+    ];
+    let decoded = encoding.decode(&genes).unwrap();
+    assert_eq!(decoded, by_hand);
+    // 1 s under drag (8 rigid sub-steps a step): the warm-up, then 0.3 s of strokes, so the
+    // motors and PI controllers act.
+    let s = spec(encoding, EnvironmentDef::Drag(Default::default()), 1.0);
+    let (mut a, mut b) = (simulation(&s, decoded), simulation(&s, by_hand));
+    let mut moved = 0.0f32;
+    for _ in 0..1000 {
+        a.step().unwrap();
+        b.step().unwrap();
+        assert_eq!(state_bits(&a), state_bits(&b), "at t = {} s", a.time());
+        let Swimmer::Jet { swimmer, .. } = a.swimmer() else {
+            unreachable!("a jet")
+        };
+        moved = moved.max(swimmer.chamber_openings(a.world())[0].abs());
+    }
+    // The strokes happened (the paper's amplitude is 0.9 pi/12 = 0.24 rad).
+    assert!(moved > 0.1, "largest chamber opening {moved} rad");
+}
+
+/// The corners of the full bounds box (every gene, `chambers` too), strokes from t = 0 so that
+/// 100 steps exercise the motors.
+fn corner_spec(environment: EnvironmentDef) -> (EvaluationSpec, Vec<Vec<f64>>) {
+    let jet = JetEncoding {
+        chambers: true,
+        controller: JetController {
+            start_time: 0.0,
+            ..JetController::default()
+        },
+        ..JetEncoding::default()
+    };
+    let corners = jet.corners();
+    assert_eq!(corners.len(), 256);
+    let s = spec(Encoding::Jet(jet), environment, 0.1);
+    s.validate().unwrap();
+    (s, corners)
+}
+
+fn run_corners(environment: EnvironmentDef) {
+    let (s, corners) = corner_spec(environment);
+    for corner in &corners {
+        let mut sim = simulation(&s, s.encoding.decode(corner).unwrap());
+        let mut opened = 0.0f32;
+        for _ in 0..100 {
+            sim.step()
+                .unwrap_or_else(|e| panic!("corner {corner:?}: {e}"));
+            let Swimmer::Jet { swimmer, .. } = sim.swimmer() else {
+                unreachable!("a jet")
+            };
+            let o = swimmer.chamber_openings(sim.world());
+            opened = opened.max(o[0].abs()).max(o[1].abs());
+        }
+        if let Some(water) = sim.environment().fluid() {
+            assert!(water.live_count() > 100, "open water has its water");
+        }
+        let pose = sim.pose();
+        assert!(pose.center.is_finite() && pose.heading.is_finite(), "{corner:?}");
+        // The driven chambers moved: at least 1e-3 rad within 0.1 s (the smallest reference
+        // amplitude, 0.1 x 0.1 rad, is reached within the first quarter stroke at 15 rad/s).
+        assert!(opened > 1e-3, "corner {corner:?}: largest opening {opened} rad");
+    }
+}
+
+#[test]
+fn every_corner_builds_and_runs_without_fluid() {
+    run_corners(EnvironmentDef::NoFluid);
+}
+
+#[test]
+fn every_corner_builds_and_runs_in_open_water() {
+    run_corners(EnvironmentDef::reduced_default());
+}
+
+#[test]
+fn jet_specs_parse_evaluate_and_evolve() {
+    let text = r#"(
+        encoding: Jet(chambers: true, controller: (start_time: 0.1)),
+        environment: Drag(density: 1.0),
+        duration: 0.4,
+        fitness: Weighted([(1.0, Forward), (0.001, CostOfTransport)]),
+        seed: 2,
+    )"#;
+    let s = EvaluationSpec::parse(text, "jet spec").unwrap();
+    assert_eq!(s.encoding.len(), 8);
+    let lo: Vec<f64> = s.encoding.genes().iter().map(|g| g.lo).collect();
+    let genomes = vec![s.encoding.center(), lo, vec![1.0; 3]];
+    let out = evaluate_batch(&genomes, &s);
+    for e in &out[..2] {
+        assert_eq!(e.status, Status::Ok);
+        // The chamber motors' work is counted (positive whenever they drive the stroke).
+        assert!(e.measures[0].actuator_work > 0.0, "{:?}", e.measures[0]);
+    }
+    assert!(out[2].is_failed(), "a genome of the wrong length fails");
+    // The same genomes score the same again (deterministic).
+    let again = evaluate_batch(&genomes[..2], &s);
+    assert_eq!(again[0].fitness.to_bits(), out[0].fitness.to_bits());
+    assert_eq!(again[1].fitness.to_bits(), out[1].fitness.to_bits());
+
+    // An evolution run file with a jet encoding.
+    let dir = std::env::temp_dir().join(format!("shoal-evolve-jet-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let run_text = format!(
+        "(evaluation: {text}, optimiser: CmaEs(sigma: 0.3, population: Some(3)), generations: 2, seed: 4)"
+    );
+    let path = dir.join("run.ron");
+    std::fs::write(&path, run_text).unwrap();
+    let run = RunDef::load(&path).unwrap();
+    let done = evolve(&run, &dir.join("out"), |_| {}).unwrap();
+    assert_eq!(done.rows.len(), 2);
+    assert_eq!(done.rows.iter().map(|r| r.failed).sum::<u64>(), 0);
+    let best = Scenario::load(dir.join("out").join("best.ron")).unwrap();
+    assert!(matches!(best.swimmer, SwimmerSpec::Jet { .. }));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bounds_the_scenario_refuses_are_caught_by_the_spec() {
+    // 400 rad/s is above pi / dt at a 10 ms step.
+    let text = r#"(
+        encoding: Jet(frequency: (15.0, 400.0)),
+        environment: NoFluid,
+        step: (dt: 0.01),
+        duration: 1.0,
+    )"#;
+    let err = EvaluationSpec::parse(text, "jet spec").unwrap_err().to_string();
+    assert!(err.contains("angular_frequency"), "{err}");
+}
