@@ -218,7 +218,8 @@ impl JetEncoding {
         open_unit("amplitude_fraction", self.amplitude_fraction)?;
         open_unit("asymmetry", self.asymmetry)?;
         if let Some((lo, hi)) = self.frequency {
-            if !(lo >= 0.0) {
+            // Finite: checked with every gene's bounds first.
+            if lo < 0.0 {
                 return Err(invalid(
                     "encoding.frequency",
                     (lo, hi),
@@ -237,8 +238,13 @@ impl JetEncoding {
                     .iter()
                     .zip(&corner)
                     .filter(|(g, _)| {
-                        ["long_side", "base_width", "rest_spacing", "max_motor_torque"]
-                            .contains(&g.name.as_str())
+                        [
+                            "long_side",
+                            "base_width",
+                            "rest_spacing",
+                            "max_motor_torque",
+                        ]
+                        .contains(&g.name.as_str())
                     })
                     .map(|(g, v)| format!("{} = {v}", g.name))
                     .collect();
@@ -272,7 +278,9 @@ mod tests {
             body: JetSwimmerDef::default(),
             controller: JetController::default(),
         };
-        let genes = e.encode(&paper).expect("the paper's jet has the paper encoding's form");
+        let genes = e
+            .encode(&paper)
+            .expect("the paper's jet has the paper encoding's form");
         // The paper's values, written out: 3 m arms, 0.3 m base, pi/12 chambers, 500 N m,
         // 45 rad/s, 0.9 of the rest spacing.
         let written = [
@@ -287,7 +295,11 @@ mod tests {
         assert_eq!(e.decode(&genes).unwrap(), paper);
         // The default encoding differs only by its asymmetric stroke gene.
         let d = Encoding::Jet(JetEncoding::default());
-        assert_eq!(d.encode(&paper), None, "a sine stroke has no contraction gene");
+        assert_eq!(
+            d.encode(&paper),
+            None,
+            "a sine stroke has no contraction gene"
+        );
     }
 
     #[test]
@@ -340,20 +352,28 @@ mod tests {
     #[test]
     fn fixed_parts_must_match_to_encode() {
         let e = Encoding::Jet(JetEncoding::paper());
-        let mut body = JetSwimmerDef::default();
-        body.triangle_mass = 1.0;
+        let body = JetSwimmerDef {
+            triangle_mass: 1.0,
+            ..JetSwimmerDef::default()
+        };
         let other = SwimmerSpec::Jet {
             body,
             controller: JetController::default(),
         };
         assert_eq!(e.encode(&other), None);
-        let mut controller = JetController::default();
-        controller.stroke = JetStroke::LeftOnly;
+        let controller = JetController {
+            stroke: JetStroke::LeftOnly,
+            ..JetController::default()
+        };
         let left = SwimmerSpec::Jet {
             body: JetSwimmerDef::default(),
             controller,
         };
-        assert_eq!(e.encode(&left), None, "the stroke is fixed unless `chambers`");
+        assert_eq!(
+            e.encode(&left),
+            None,
+            "the stroke is fixed unless `chambers`"
+        );
         let with = Encoding::Jet(JetEncoding {
             chambers: true,
             ..JetEncoding::paper()

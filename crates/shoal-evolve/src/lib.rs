@@ -25,7 +25,7 @@ pub use evaluate::{
     evaluate, evaluate_batch, evaluate_batch_seeded, evaluate_swimmer, Evaluation, EvaluationSpec,
     Status, Walls,
 };
-pub use jet::JetEncoding;
 pub use fitness::{Fitness, Measures, SourceDistance, FAILED_FITNESS};
+pub use jet::JetEncoding;
 pub use mu_lambda::MuLambda;
 pub use run::{evolve, Checkpoint, GenerationRow, Optimiser, RunDef};

@@ -4,9 +4,7 @@
 
 use glam::Vec2;
 use shoal_env::{EnvironmentDef, Scenario, Simulation, Start, Starts, Swimmer, SwimmerSpec};
-use shoal_evolve::{
-    evaluate_batch, evolve, Encoding, EvaluationSpec, JetEncoding, RunDef, Status,
-};
+use shoal_evolve::{evaluate_batch, evolve, Encoding, EvaluationSpec, JetEncoding, RunDef, Status};
 use shoal_swimmers::jet::{JetController, JetSwimmerDef};
 
 fn spec(encoding: Encoding, environment: EnvironmentDef, duration: f64) -> EvaluationSpec {
@@ -117,10 +115,16 @@ fn run_corners(environment: EnvironmentDef) {
             assert!(water.live_count() > 100, "open water has its water");
         }
         let pose = sim.pose();
-        assert!(pose.center.is_finite() && pose.heading.is_finite(), "{corner:?}");
+        assert!(
+            pose.center.is_finite() && pose.heading.is_finite(),
+            "{corner:?}"
+        );
         // The driven chambers moved: at least 1e-3 rad within 0.1 s (the smallest reference
         // amplitude, 0.1 x 0.1 rad, is reached within the first quarter stroke at 15 rad/s).
-        assert!(opened > 1e-3, "corner {corner:?}: largest opening {opened} rad");
+        assert!(
+            opened > 1e-3,
+            "corner {corner:?}: largest opening {opened} rad"
+        );
     }
 }
 
@@ -186,6 +190,36 @@ fn bounds_the_scenario_refuses_are_caught_by_the_spec() {
         step: (dt: 0.01),
         duration: 1.0,
     )"#;
-    let err = EvaluationSpec::parse(text, "jet spec").unwrap_err().to_string();
+    let err = EvaluationSpec::parse(text, "jet spec")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("angular_frequency"), "{err}");
+}
+
+#[test]
+fn the_documented_example_parses() {
+    // docs/evolution.md, the jet encoding.
+    let text = r#"(
+        encoding: Jet(
+            long_side: (2.5, 3.5),
+            max_motor_torque: None,               // the paper's 500 N m
+            asymmetry: None,                      // keep the sine stroke
+            chambers: true,
+            body: (triangle_mass: 0.47),          // the fixed parts (the paper's when omitted)
+            controller: (start_time: 0.7),
+        ),
+    )"#;
+    let s = EvaluationSpec::parse(text, "docs example").unwrap();
+    let names: Vec<String> = s.encoding.genes().into_iter().map(|g| g.name).collect();
+    assert_eq!(
+        names,
+        [
+            "long_side",
+            "base_width",
+            "rest_spacing",
+            "angular_frequency",
+            "amplitude_fraction",
+            "chambers"
+        ]
+    );
 }
