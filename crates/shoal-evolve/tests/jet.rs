@@ -223,3 +223,50 @@ fn the_documented_example_parses() {
         ]
     );
 }
+
+#[test]
+fn the_chamber_motors_work_is_the_kinetic_energy_they_give() {
+    // Without fluid, from rest, over the stroke's first 20 steps the reference opens the
+    // chambers faster than 500 N m can follow: both motors push at their limit, and nothing
+    // else acts. The measured work, the torque times each step's rotation (the velocity after
+    // the step: semi-implicit Euler), is then (n + 1) / n of the kinetic energy after n steps
+    // (constant torque: ω_k = k Δω, Σ τ h ω_k = τ h Δω n (n + 1) / 2, against n² τ h Δω / 2).
+    // The hinges' position correction of the vertex circles keeps it from exact: 0.5 %.
+    let jet = JetEncoding {
+        controller: JetController {
+            start_time: 0.0,
+            ..JetController::default()
+        },
+        ..JetEncoding::paper()
+    };
+    let paper = SwimmerSpec::Jet {
+        body: JetSwimmerDef::default(),
+        controller: jet.controller,
+    };
+    let n = 20;
+    let mut s = spec(Encoding::Jet(jet), EnvironmentDef::NoFluid, n as f64 * 1e-3);
+    s.fitness = shoal_evolve::Fitness::CostOfTransport;
+    let g = s.encoding.encode(&paper).unwrap();
+    let work = evaluate_batch(&[g], &s)[0].measures[0].actuator_work;
+    let mut sim = simulation(&s, paper);
+    sim.run(n).unwrap();
+    let kinetic: f64 = sim
+        .swimmer()
+        .bodies()
+        .iter()
+        .map(|&b| {
+            let b = sim.world().body(b);
+            0.5 * (b.mass() * b.linear_velocity().length_squared()
+                + b.inertia_about_center() * b.angular_velocity().powi(2)) as f64
+        })
+        .sum();
+    let expected = kinetic * (n + 1) as f64 / n as f64;
+    assert!(
+        kinetic > 10.0,
+        "the motors accelerated the chambers: {kinetic} J"
+    );
+    assert!(
+        (work - expected).abs() <= 5e-3 * expected,
+        "work {work} J, kinetic energy {kinetic} J"
+    );
+}
