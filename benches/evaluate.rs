@@ -9,7 +9,7 @@
 //! (chemotaxis from random starts, the paper's evaluation).
 //!
 //! Settings (environment variables): `SHOAL_EVAL_SECONDS` (simulated time of the gait
-//! evaluations, 30 s), `SHOAL_EVAL_ROUNDS` (paired rounds, 5), `SHOAL_EVAL_B_ROUNDS` (Swimmer B
+//! evaluations, 30 s), `SHOAL_EVAL_ROUNDS` (paired rounds, 11), `SHOAL_EVAL_B_ROUNDS` (Swimmer B
 //! pairs, 2).
 
 use shoal::env::{EnvironmentDef, Start, Starts, SwimmerSpec};
@@ -62,7 +62,7 @@ fn timed<T>(f: impl FnOnce() -> T) -> (f64, T) {
 
 fn main() {
     let seconds: f64 = var("SHOAL_EVAL_SECONDS", 30.0);
-    let rounds: usize = var("SHOAL_EVAL_ROUNDS", 5).max(1);
+    let rounds: usize = var("SHOAL_EVAL_ROUNDS", 11).max(1);
     let b_rounds: usize = var("SHOAL_EVAL_B_ROUNDS", 2);
     let swimmer_b = var("SHOAL_EVAL_SWIMMER_B", 1) != 0;
     let pool = rayon::ThreadPoolBuilder::new()
