@@ -41,6 +41,7 @@ fn every_default_encoding_validates_under_the_default_step() {
         Encoding::SensorController(Default::default()),
         Encoding::Ctrnn(Default::default()),
         Encoding::BodyAndOscillators(Default::default()),
+        Encoding::Jet(Default::default()),
     ] {
         let spec = EvaluationSpec {
             encoding,
