@@ -11,6 +11,7 @@ pub mod encoding;
 pub mod error;
 pub mod evaluate;
 pub mod fitness;
+pub mod jet;
 pub mod mu_lambda;
 pub mod run;
 
@@ -25,5 +26,6 @@ pub use evaluate::{
     Status, Walls,
 };
 pub use fitness::{Fitness, Measures, SourceDistance, FAILED_FITNESS};
+pub use jet::JetEncoding;
 pub use mu_lambda::MuLambda;
 pub use run::{evolve, Checkpoint, GenerationRow, Optimiser, RunDef};
