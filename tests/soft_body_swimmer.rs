@@ -177,6 +177,49 @@ fn a_soft_body_runs_from_a_scenario_file() {
     );
 }
 
+/// A 2 m x 0.5 m rectangle, its diagonal actuated; `long` and `short` are extra fields of the long
+/// and short sides (their scale lengths).
+fn rectangle(long: &str, short: &str) -> String {
+    format!(
+        "(vertices: [(-1.0, -0.25), (1.0, -0.25), (1.0, 0.25), (-1.0, 0.25)], triangles: [(0, 1, 2), (0, 2, 3)], \
+        edges: [(a: 0, b: 1, frequency_hz: 10.0, damping_ratio: 1.0{long}), (a: 1, b: 2, frequency_hz: 10.0, damping_ratio: 1.0{short}), \
+        (a: 2, b: 3, frequency_hz: 10.0, damping_ratio: 1.0{long}), (a: 3, b: 0, frequency_hz: 10.0, damping_ratio: 1.0{short}), \
+        (a: 0, b: 2, frequency_hz: 100.0, damping_ratio: 1.0, actuated: true)], front: 1)"
+    )
+}
+
+#[test]
+fn exterior_edges_of_very_different_lengths_each_get_their_own_scales() {
+    // One scale size cannot fit sides of 2 m and 0.5 m (reach < 0.5 m and 2 reach > 2 m): the
+    // body's default 1.5 m scales are refused on the first short side, named.
+    let e = Scenario::parse(&scenario_with_body(&rectangle("", "")), "one_size.ron")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("swimmer.body.edges") && e.contains("(1, (1, 2), 0.5") && e.contains("does not fit its scales"),
+        "{e}"
+    );
+    // Scales sized per edge (reach 0.75 of each side, overhang 0.05 m) fit, and the body runs.
+    let text = scenario_with_body(&rectangle(", scale_length: 1.55", ", scale_length: 0.425"));
+    let scenario = Scenario::parse(&text, "per_edge.ron").unwrap();
+    let mut sim = scenario.simulation(0).unwrap();
+    sim.run(200).unwrap();
+    assert!(sim.pose().center.is_finite() && sim.pose().heading.is_finite());
+    assert_eq!(
+        Scenario::parse(&scenario.to_ron(), "again").unwrap(),
+        scenario
+    );
+    // Scales on an interior edge (the diagonal) are refused, named.
+    let diagonal = text.replace("actuated: true)", "actuated: true, scale_length: 1.0)");
+    let e = Scenario::parse(&diagonal, "diagonal.ron")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("swimmer.body.edges.scale_length") && e.contains("only for exterior edges"),
+        "{e}"
+    );
+}
+
 #[test]
 fn bad_bodies_are_refused_naming_the_element() {
     let edges = "edges: [(a: 0, b: 1, frequency_hz: 10.0, damping_ratio: 1.0, actuated: true), \

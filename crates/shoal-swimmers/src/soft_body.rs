@@ -41,6 +41,11 @@ pub struct EdgeDef {
     pub b: usize,
     /// The edge's spring.
     pub spring: EdgeSpring,
+    /// Length of the two skin scales of this edge, m, if it is exterior (`None`: the body's
+    /// `scale.length`). Their thickness, mass and overhang are the body's, so a body whose
+    /// exterior edges differ by twice or more can still have scales that fit every face.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale_length: Option<f32>,
 }
 
 /// Geometry and mass of a skin scale (docs/model.md §3 defaults).
@@ -81,7 +86,7 @@ pub struct SoftBodyDef {
     pub node_radius: f32,
     /// Node mass, kg (1 kg in the paper).
     pub node_mass: f32,
-    /// Skin scales.
+    /// Skin scales (an edge's `scale_length` overrides their length on that face).
     pub scale: ScaleDef,
     /// Collision group shared by every fixture of the body; must be negative so that the
     /// swimmer's own parts never collide.
@@ -171,6 +176,17 @@ impl SoftBodyDef {
                     e.spring.max_force,
                     "must be > 0 (infinite for no limit)",
                 ));
+            }
+        }
+        for (i, e) in self.edges.iter().enumerate() {
+            if let Some(l) = e.scale_length {
+                if !(l.is_finite() && l > 0.0 && l > self.scale.overhang) {
+                    return Err(invalid(
+                        "SoftBodyDef.edges.scale_length",
+                        (i, l),
+                        "must be finite and longer than the scale overhang",
+                    ));
+                }
             }
         }
         for t in &self.triangles {
@@ -271,6 +287,13 @@ impl SoftBodyDef {
                     "is a side of more than two triangles",
                 ));
             }
+            if owners == 2 && e.scale_length.is_some() {
+                return Err(invalid(
+                    "SoftBodyDef.edges.scale_length",
+                    i,
+                    "is only for exterior edges (an interior edge has no scales)",
+                ));
+            }
         }
         // Connected: a flood fill over the edges reaches every vertex.
         let n = v.len();
@@ -306,19 +329,40 @@ impl SoftBodyDef {
             }
         }
         self.validate_boundary()?;
-        let reach = self.scale.length - self.scale.overhang;
         for (ei, _) in self.exterior_edges() {
             let e = self.edges[ei];
             let len = v[e.a].distance(v[e.b]);
-            if !(reach < len && 2.0 * reach > len) {
+            if !self.scales_fit(ei, len) {
                 return Err(invalid(
                     "SoftBodyDef.edges",
-                    (ei, len),
-                    "exterior edge does not fit its scales: need length - overhang < edge length < 2 (length - overhang)",
+                    (ei, (e.a, e.b), len, self.edge_scale(ei).length),
+                    "exterior edge (index, vertices, length, scale length) does not fit its scales: need scale length - overhang < edge length < 2 (scale length - overhang)",
                 ));
             }
         }
         Ok(())
+    }
+
+    /// The scales of exterior edge `ei`: the body's, with the edge's own length if it has one.
+    pub fn edge_scale(&self, ei: usize) -> ScaleDef {
+        ScaleDef {
+            length: self.edges[ei].scale_length.unwrap_or(self.scale.length),
+            ..self.scale
+        }
+    }
+
+    /// Whether exterior edge `ei` at length `len` (m) fits its scales: each reaches less than
+    /// the edge (else it pokes past the far node), the pair together more (so they overlap and
+    /// slide).
+    pub fn scales_fit(&self, ei: usize, len: f32) -> bool {
+        let s = self.edge_scale(ei);
+        let reach = s.length - s.overhang;
+        reach < len && 2.0 * reach > len
+    }
+
+    /// Whether edge `i` is exterior (a side of exactly one triangle).
+    pub fn is_exterior(&self, i: usize) -> bool {
+        self.owners(self.edges[i].a, self.edges[i].b) == 1
     }
 
     fn owners(&self, a: usize, b: usize) -> usize {
@@ -443,17 +487,19 @@ impl SoftBodyDef {
             nodes.push(body);
         }
 
-        let s = self.scale;
-        let scale_shape = Shape::Polygon(PolygonShape::new_oriented_box(
-            0.5 * s.length,
-            0.5 * s.thickness,
-            Vec2::new(0.5 * s.length - s.overhang, 0.0),
-            0.0,
-        )?);
-        let scale_density = s.mass / (s.length * s.thickness);
         let exterior = self.exterior_edges();
         let mut scale_pairs = Vec::with_capacity(exterior.len());
         for &(ei, _) in &exterior {
+            // Each scale keeps the body's mass whatever its length, so sizing the scales to
+            // their faces leaves the body's mass as it was.
+            let s = self.edge_scale(ei);
+            let scale_shape = Shape::Polygon(PolygonShape::new_oriented_box(
+                0.5 * s.length,
+                0.5 * s.thickness,
+                Vec2::new(0.5 * s.length - s.overhang, 0.0),
+                0.0,
+            )?);
+            let scale_density = s.mass / (s.length * s.thickness);
             let e = self.edges[ei];
             let (pa, pb) = (self.vertices[e.a], self.vertices[e.b]);
             let angle_ab = (pb - pa).y.atan2((pb - pa).x);

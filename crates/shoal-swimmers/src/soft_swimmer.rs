@@ -27,6 +27,10 @@ pub struct SoftEdge {
     /// Base rest length of an actuated edge, m (the edge's built length when omitted).
     #[serde(default)]
     pub rest_length: Option<f32>,
+    /// Length of an exterior edge's two skin scales, m (the body's `scale.length` when
+    /// omitted): lets exterior edges of very different lengths all hold scales that fit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale_length: Option<f32>,
 }
 
 fn default_radius() -> f32 {
@@ -63,7 +67,8 @@ pub struct SoftSwimmerDef {
     /// Node mass, kg (1 kg in the paper).
     #[serde(default = "default_mass")]
     pub node_mass: f32,
-    /// Skin scales on every exterior edge, as the triangle's.
+    /// Skin scales on every exterior edge, as the triangle's (an edge's `scale_length`
+    /// overrides their length on that face).
     #[serde(default)]
     pub scale: ScaleDef,
     /// Negative collision group of all the swimmer's fixtures.
@@ -84,6 +89,7 @@ impl SoftSwimmerDef {
             damping_ratio: e.spring.damping_ratio,
             actuated: e.spring.actuated,
             rest_length: e.spring.actuated.then_some(base_length),
+            scale_length: e.scale_length,
         };
         SoftSwimmerDef {
             vertices: body.vertices,
@@ -122,6 +128,7 @@ impl SoftSwimmerDef {
                         actuated: e.actuated,
                         max_force: f32::INFINITY,
                     },
+                    scale_length: e.scale_length,
                 })
                 .collect(),
             node_radius: self.node_radius,
@@ -132,9 +139,11 @@ impl SoftSwimmerDef {
     }
 
     /// Checks the body (every [`SoftBodyDef::validate`] rule), the sensors, the front vertex,
-    /// the base rest lengths and the controller against it.
+    /// the base rest lengths (an exterior edge's scales must fit it at its base rest length
+    /// too, the length it strokes about) and the controller against it.
     pub fn validate(&self, controller: &SoftController) -> SwimmerResult<()> {
-        self.placed(Vec2::ZERO, 0.0).validate()?;
+        let placed = self.placed(Vec2::ZERO, 0.0);
+        placed.validate()?;
         let n = self.vertices.len();
         if let Some(&s) = self.sensors.iter().find(|&&s| s >= n) {
             return Err(invalid(
@@ -164,6 +173,13 @@ impl SoftSwimmerDef {
                         "SoftSwimmerDef.edges.rest_length",
                         r,
                         "must be finite and > 0",
+                    ));
+                }
+                if placed.is_exterior(i) && !placed.scales_fit(i, r) {
+                    return Err(invalid(
+                        "SoftSwimmerDef.edges.rest_length",
+                        (i, r, placed.edge_scale(i).length),
+                        "(edge, rest length, scale length) does not fit the edge's scales: need scale length - overhang < rest length < 2 (scale length - overhang)",
                     ));
                 }
             }
