@@ -196,7 +196,9 @@ fn exterior_edges_of_very_different_lengths_each_get_their_own_scales() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("swimmer.body.edges") && e.contains("(1, (1, 2), 0.5") && e.contains("does not fit its scales"),
+        e.contains("swimmer.body.edges")
+            && e.contains("(1, (1, 2), 0.5")
+            && e.contains("does not fit its scales"),
         "{e}"
     );
     // Scales sized per edge (reach 0.75 of each side, overhang 0.05 m) fit, and the body runs.

@@ -241,46 +241,71 @@ mod tests {
 
     #[test]
     fn random_genomes_give_valid_bodies_or_named_failures_never_panics() {
-        let e = Encoding::BodyAndOscillators(BodyOscillatorEncoding::default());
-        e.validate().unwrap();
-        let mut seed = 11u64;
-        let mut ok = 0;
-        for _ in 0..500 {
-            match e.decode(&lcg_genome(&e, &mut seed)) {
-                Ok(SwimmerSpec::SoftBody { body, controller }) => {
-                    body.validate(&controller).unwrap();
-                    assert!(body.vertices.len() == 5);
-                    // Every exterior edge's scales fit it over its whole stroke (the rest
-                    // length swings by the amplitude either side of the built length).
-                    let SoftController::Oscillators(o) = &controller else {
-                        unreachable!("bodies decode with oscillators")
-                    };
-                    let placed = body.placed(Vec2::ZERO, 0.0);
-                    let mut drives = o.edges.iter();
-                    for (i, edge) in body.edges.iter().enumerate() {
-                        let amplitude = if edge.actuated {
-                            drives.next().unwrap().amplitude
-                        } else {
-                            0.0
-                        };
-                        if placed.is_exterior(i) {
-                            let l = body.vertices[edge.a].distance(body.vertices[edge.b]);
-                            for len in [l - amplitude, l, l + amplitude] {
-                                assert!(placed.scales_fit(i, len), "edge {i} at {len} m");
-                            }
+        for vertices in [5, 4, 8, 12, 16] {
+            let e = Encoding::BodyAndOscillators(BodyOscillatorEncoding {
+                body: BodyEncoding {
+                    vertices,
+                    ..BodyEncoding::default()
+                },
+                ..BodyOscillatorEncoding::default()
+            });
+            e.validate().unwrap();
+            let mut seed = 11u64;
+            let mut ok = 0;
+            for k in 0..500 {
+                match e.decode(&lcg_genome(&e, &mut seed)) {
+                    Ok(spec) => {
+                        check_scales_fit_the_stroke(&spec, vertices);
+                        // Some of them run: tiny scales on short edges must not upset the solver.
+                        if vertices == 5 && k % 25 == 0 {
+                            let env = EnvironmentDef::NoFluid.build().unwrap();
+                            let s = StepSettings::default();
+                            let mut sim =
+                                Simulation::new(&spec, Vec2::ZERO, 0.0, env, Vec2::ZERO, s)
+                                    .unwrap();
+                            sim.run(200).unwrap();
+                            assert!(sim.pose().center.is_finite(), "genome {k}");
                         }
+                        ok += 1;
                     }
-                    ok += 1;
+                    Err(err) => assert!(err.to_string().contains("genome.body"), "{err}"),
                 }
-                Ok(_) => unreachable!("bodies decode to soft bodies"),
-                Err(err) => assert!(err.to_string().contains("genome.body"), "{err}"),
+            }
+            println!("{vertices} vertices: {ok} of 500 genomes give a valid body");
+            // Measured on these genomes: 500 valid at 5 vertices (115 when one scale size had to
+            // fit every exterior edge), 499, 499, 499, 497 at 4, 8, 12, 16. What still fails is
+            // genuine — two vertices within two node radii, which uniform points in the box give
+            // about once in 500 genomes — so the floor sits a little below the measurements.
+            assert!(ok >= 490, "{vertices} vertices: only {ok} of 500 valid");
+        }
+    }
+
+    /// The decoded swimmer is valid, and every exterior edge's scales fit it over its whole
+    /// stroke (the rest length swings by the amplitude either side of the built length).
+    fn check_scales_fit_the_stroke(spec: &SwimmerSpec, vertices: usize) {
+        let SwimmerSpec::SoftBody { body, controller } = spec else {
+            unreachable!("bodies decode to soft bodies")
+        };
+        body.validate(controller).unwrap();
+        assert_eq!(body.vertices.len(), vertices);
+        let SoftController::Oscillators(o) = controller else {
+            unreachable!("bodies decode with oscillators")
+        };
+        let placed = body.placed(Vec2::ZERO, 0.0);
+        let mut drives = o.edges.iter();
+        for (i, edge) in body.edges.iter().enumerate() {
+            let amplitude = if edge.actuated {
+                drives.next().unwrap().amplitude
+            } else {
+                0.0
+            };
+            if placed.is_exterior(i) {
+                let l = body.vertices[edge.a].distance(body.vertices[edge.b]);
+                for len in [l - amplitude, l, l + amplitude] {
+                    assert!(placed.scales_fit(i, len), "edge {i} at {len} m");
+                }
             }
         }
-        // Measured on these 500 genomes: 500 valid (115 when one scale size had to fit every
-        // exterior edge). What can still fail is genuine — two vertices within two node radii,
-        // which uniform points in the box give about once in 500 genomes at 4 to 12 vertices —
-        // so the floor sits a little below the measurement.
-        assert!(ok >= 490, "only {ok} of 500 genomes gave a valid body");
     }
 
     /// A 4-vertex genome at `corners` (m), all pairs passive at 50 Hz.
@@ -299,8 +324,14 @@ mod tests {
     #[test]
     fn real_failures_are_still_named_failures() {
         let cases = [
-            ([(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (0.0, 1.0)], "coincident"),
-            ([(0.0, 0.0), (0.5, 0.0), (1.0, 0.0), (1.5, 0.0)], "on a line"),
+            (
+                [(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (0.0, 1.0)],
+                "coincident",
+            ),
+            (
+                [(0.0, 0.0), (0.5, 0.0), (1.0, 0.0), (1.5, 0.0)],
+                "on a line",
+            ),
             (
                 [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (1.003, 1.0)],
                 "closer than two node radii",
@@ -309,7 +340,10 @@ mod tests {
         for (corners, want) in cases {
             let (e, g) = quad_genome(corners);
             let err = e.decode(&mut Reader(&g), 0.0).unwrap_err().to_string();
-            assert!(err.contains("genome.body") && err.contains(want), "{want}: {err}");
+            assert!(
+                err.contains("genome.body") && err.contains(want),
+                "{want}: {err}"
+            );
         }
     }
 
@@ -366,7 +400,10 @@ mod tests {
     fn fit_reach_fits_the_whole_stroke_below_a_third() {
         for stroke in [0.0f32, 0.1, 0.3, 0.33] {
             let r = fit_reach(1.0, stroke);
-            assert!(r < 1.0 - stroke && 2.0 * r > 1.0 + stroke, "stroke {stroke}");
+            assert!(
+                r < 1.0 - stroke && 2.0 * r > 1.0 + stroke,
+                "stroke {stroke}"
+            );
         }
         // From a third on no reach fits both ends; the edge at rest still fits.
         let r = fit_reach(1.0, 0.5);

@@ -554,7 +554,11 @@ impl BodyOscillatorEncoding {
     fn decode(&self, r: &mut Reader) -> EvolveResult<SwimmerSpec> {
         // The largest amplitude any gene can give, as a fraction of the edge: the scales are
         // sized to fit over it.
-        let stroke = self.amplitude_fraction.0.abs().max(self.amplitude_fraction.1.abs());
+        let stroke = self
+            .amplitude_fraction
+            .0
+            .abs()
+            .max(self.amplitude_fraction.1.abs());
         let body = self.body.decode(r, stroke)?;
         let mut rhythm = self.rhythm;
         rhythm.angular_frequency = r.next();
