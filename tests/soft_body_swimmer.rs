@@ -211,6 +211,24 @@ fn exterior_edges_of_very_different_lengths_each_get_their_own_scales() {
         Scenario::parse(&scenario.to_ron(), "again").unwrap(),
         scenario
     );
+    // An actuated long side whose base rest length its scales do not fit (reach 1.5 m, so
+    // 2 x 1.5 = 3 m is too long) is refused, named, before it runs.
+    let stretched = text.replace(
+        "(a: 0, b: 1, frequency_hz: 10.0, damping_ratio: 1.0, scale_length: 1.55)",
+        "(a: 0, b: 1, frequency_hz: 10.0, damping_ratio: 1.0, scale_length: 1.55, actuated: true, rest_length: Some(3.0))",
+    );
+    assert_ne!(stretched, text);
+    let stretched = stretched.replace(
+        "edges: [(amplitude: 0.3, phase: 0.0)]",
+        "edges: [(amplitude: 0.3, phase: 0.0), (amplitude: 0.3, phase: 0.0)]",
+    );
+    let e = Scenario::parse(&stretched, "stretched.ron")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("swimmer.body.edges.rest_length") && e.contains("(0, 3.0, 1.55)"),
+        "{e}"
+    );
     // Scales on an interior edge (the diagonal) are refused, named.
     let diagonal = text.replace("actuated: true)", "actuated: true, scale_length: 1.0)");
     let e = Scenario::parse(&diagonal, "diagonal.ron")

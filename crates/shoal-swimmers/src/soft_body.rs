@@ -343,7 +343,8 @@ impl SoftBodyDef {
         Ok(())
     }
 
-    /// The scales of exterior edge `ei`: the body's, with the edge's own length if it has one.
+    /// The scales of exterior edge `ei` (< `edges.len()`): the body's, with the edge's own
+    /// length if it has one.
     pub fn edge_scale(&self, ei: usize) -> ScaleDef {
         ScaleDef {
             length: self.edges[ei].scale_length.unwrap_or(self.scale.length),
@@ -351,16 +352,16 @@ impl SoftBodyDef {
         }
     }
 
-    /// Whether exterior edge `ei` at length `len` (m) fits its scales: each reaches less than
-    /// the edge (else it pokes past the far node), the pair together more (so they overlap and
-    /// slide).
+    /// Whether exterior edge `ei` (< `edges.len()`) at length `len` (m) fits its scales: each
+    /// reaches less than the edge (else it pokes past the far node), the pair together more (so
+    /// they overlap and slide).
     pub fn scales_fit(&self, ei: usize, len: f32) -> bool {
         let s = self.edge_scale(ei);
         let reach = s.length - s.overhang;
         reach < len && 2.0 * reach > len
     }
 
-    /// Whether edge `i` is exterior (a side of exactly one triangle).
+    /// Whether edge `i` (< `edges.len()`) is exterior (a side of exactly one triangle).
     pub fn is_exterior(&self, i: usize) -> bool {
         self.owners(self.edges[i].a, self.edges[i].b) == 1
     }
