@@ -172,9 +172,10 @@ pub fn evolve_run(
 /// runs by failed evaluations (`FAILED_FITNESS` = −1e9) would flatten the curve.
 const PLOTTED_FLOOR: f64 = -1.0e8;
 
-/// Writes `out/fitness.png` (best, median and mean fitness of every generation) and, when there
-/// is a best genome, `out/best/` (frames and `animation.gif` of its first start, the whole
-/// duration, ten frames a simulated second).
+/// Writes `out/fitness.png` (best, median and mean fitness of every generation; the mean only of
+/// generations without a failed evaluation) and, when there is a best genome, `out/best/`
+/// (frames and `animation.gif` of its first start, the whole duration, ten frames a simulated
+/// second).
 pub fn write_figures(state: &Checkpoint, out: &Path) -> Result<(), Error> {
     use crate::render::figures::{LineFigure, Series};
     use crate::render::Rgba;
@@ -210,7 +211,13 @@ pub fn write_figures(state: &Checkpoint, out: &Path) -> Result<(), Error> {
         Series {
             label: "mean".into(),
             colour: Rgba::rgb(120, 120, 120),
-            points: column(|r| r.mean),
+            // A mean over a failed evaluation is no fitness: one failure in twelve still sits
+            // above the floor (-1e9 / 12) and would swamp the curve.
+            points: column(|r| r.mean)
+                .into_iter()
+                .zip(&state.rows)
+                .map(|((g, v), r)| (g, if r.failed == 0 { v } else { f64::NAN }))
+                .collect(),
         },
     ])?;
     crate::render::save_png(&image, out.join("fitness.png"))?;
