@@ -30,7 +30,9 @@ fn main() {
     let args = cli.common.resolve("evolve_chemotaxis", 30, 10, 20.0);
     let starts = cli.starts as usize;
     let evaluation = specs::chemotaxis(starts, args.duration, args.seed);
-    let def = common::cma_run(evaluation.clone(), 0.25, &args);
+    let mut def = common::cma_run(evaluation.clone(), 0.1, &args);
+    // From a network that already strokes (the centre of the bounds barely moves the body).
+    def.initial = Some(specs::stroking_ctrnn(&evaluation));
     let state = common::run(&def, &args);
     let best = common::best_swimmer(&state);
     let b = SwimmerSpec::SoftBody {

@@ -37,3 +37,33 @@ fn every_example_spec_validates_and_evaluates() {
     check("evolve_body", specs::body(5, 1.0, 1));
     check("evolve_chemotaxis", specs::chemotaxis(2, 1.0, 1));
 }
+
+#[test]
+fn the_chemotaxis_example_starts_from_a_network_that_swims() {
+    // 3 s: the warm-up and 2.3 s of strokes. Measured: the seed moves 0.75 and 0.83 m from
+    // the two starts (still accelerating; about 0.55 m/s over 20 s), the centre of the bounds
+    // 0.009 m. 0.5 m separates the two with a wide margin either way.
+    let spec = specs::chemotaxis(2, 3.0, 1);
+    let seed = specs::stroking_ctrnn(&spec);
+    let centre: Vec<f64> = spec
+        .encoding
+        .genes()
+        .iter()
+        .map(|g| 0.5 * (g.lo + g.hi))
+        .collect();
+    let e = evaluate_batch(&[seed, centre], &spec);
+    for (name, ev) in ["seed", "centre"].iter().zip(&e) {
+        let d: Vec<f64> = ev.measures.iter().map(|m| m.displacement).collect();
+        println!("{name}: displacement {d:?} m");
+    }
+    for m in &e[0].measures {
+        assert!(m.displacement > 0.5, "the seed moved {} m", m.displacement);
+    }
+    for m in &e[1].measures {
+        assert!(
+            m.displacement < 0.5,
+            "the centre moved {} m",
+            m.displacement
+        );
+    }
+}

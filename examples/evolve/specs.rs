@@ -74,3 +74,24 @@ pub fn chemotaxis(starts: usize, duration: f64, seed: u64) -> EvaluationSpec {
         )
     }
 }
+
+/// A starting genome for [`chemotaxis`] that already swims: every neuron fast (τ = 20 ms,
+/// against the 70 ms clock period), unbiased, gain 1, unconnected and blind; the two output
+/// neurons (0 and 1, driving the left and right actuated sides) follow `4 sin(ωt)` of the
+/// clock, so both sides stroke in phase at the pacemaker's 14.32 Hz — the paper's synchronous
+/// gait with a squarer wave. Evolution then has to find the sensor weights that steer it.
+pub fn stroking_ctrnn(spec: &EvaluationSpec) -> Vec<f64> {
+    let genes = spec.encoding.genes();
+    genes
+        .iter()
+        .map(|g| {
+            let v: f64 = match g.name.as_str() {
+                n if n.starts_with("tau[") => 0.02,
+                n if n.starts_with("gain[") => 1.0,
+                "clock_sin[0]" | "clock_sin[1]" => 4.0,
+                _ => 0.0,
+            };
+            v.clamp(g.lo, g.hi)
+        })
+        .collect()
+}
