@@ -7,17 +7,20 @@ mod specs;
 
 use shoal::evolve::{evaluate_batch, EvaluationSpec, Status};
 
+/// The centre of the bounds of `spec`'s genes.
+fn centre(spec: &EvaluationSpec) -> Vec<f64> {
+    spec.encoding
+        .genes()
+        .iter()
+        .map(|g| 0.5 * (g.lo + g.hi))
+        .collect()
+}
+
 /// Validates `spec` and evaluates the centre genome of its encoding's bounds.
 fn check(name: &str, spec: EvaluationSpec) {
     spec.validate()
         .unwrap_or_else(|e| panic!("{name}: the example's spec is refused: {e}"));
-    let centre: Vec<f64> = spec
-        .encoding
-        .genes()
-        .iter()
-        .map(|g| 0.5 * (g.lo + g.hi))
-        .collect();
-    let e = &evaluate_batch(&[centre], &spec)[0];
+    let e = &evaluate_batch(&[centre(&spec)], &spec)[0];
     // A body genome may decode to an invalid body (scored as failed, by design); the others
     // must run.
     if !name.starts_with("evolve_body") {
@@ -45,13 +48,7 @@ fn the_chemotaxis_example_starts_from_a_network_that_swims() {
     // 0.009 m. 0.5 m separates the two with a wide margin either way.
     let spec = specs::chemotaxis(2, 3.0, 1);
     let seed = specs::stroking_ctrnn(&spec);
-    let centre: Vec<f64> = spec
-        .encoding
-        .genes()
-        .iter()
-        .map(|g| 0.5 * (g.lo + g.hi))
-        .collect();
-    let e = evaluate_batch(&[seed, centre], &spec);
+    let e = evaluate_batch(&[seed, centre(&spec)], &spec);
     for (name, ev) in ["seed", "centre"].iter().zip(&e) {
         let d: Vec<f64> = ev.measures.iter().map(|m| m.displacement).collect();
         println!("{name}: displacement {d:?} m");
