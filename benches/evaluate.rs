@@ -19,6 +19,7 @@ use shoal::evolve::{
     evaluate_batch, evaluate_swimmer, Encoding, EvaluationSpec, Fitness, GaitEncoding,
     SourceDistance,
 };
+use shoal::sets::median;
 use shoal::swimmers::Chemotaxis;
 use std::time::Instant;
 
@@ -43,16 +44,6 @@ fn gait_spec(seconds: f64) -> EvaluationSpec {
         fitness: Fitness::Speed,
         seed: 0,
         walls: Default::default(),
-    }
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 
@@ -152,7 +143,7 @@ fn main() {
             cpu_batch.push(x);
         }
     }
-    let (mb, mr) = (median(&mut t_batch), median(&mut t_bare));
+    let (mb, mr) = (median(t_batch.clone()), median(t_bare.clone()));
     let range = |v: &[f64]| {
         v.iter()
             .fold((f64::MAX, f64::MIN), |(l, h), &r| (l.min(r), h.max(r)))
@@ -164,7 +155,7 @@ fn main() {
     let (lo, hi) = range(&ratio);
     println!(
         "overhead of evaluate_batch over bare runs, wall time (median of the paired ratios): {:+.2} % (rounds from {:+.2} % to {:+.2} %)",
-        100.0 * (median(&mut ratio) - 1.0),
+        100.0 * (median(ratio.clone()) - 1.0),
         100.0 * (lo - 1.0),
         100.0 * (hi - 1.0)
     );
@@ -172,10 +163,10 @@ fn main() {
         let (lo, hi) = range(&cpu_ratio);
         println!(
             "overhead, CPU time (median of the paired ratios): {:+.2} % (rounds from {:+.2} % to {:+.2} %); CPU time per {seconds} s evaluation: {:.2} s",
-            100.0 * (median(&mut cpu_ratio) - 1.0),
+            100.0 * (median(cpu_ratio.clone()) - 1.0),
             100.0 * (lo - 1.0),
             100.0 * (hi - 1.0),
-            median(&mut cpu_batch) / 2.0
+            median(cpu_batch.clone()) / 2.0
         );
     }
 
@@ -213,7 +204,7 @@ fn main() {
             times.push(t);
             cpus.extend(cpu);
         }
-        let m = median(&mut times);
+        let m = median(times.clone());
         println!(
             "median pair of 90 s Swimmer B evaluations: {m:.2} s wall; evaluations/hour on 2 threads: {:.0}{}",
             2.0 * 3600.0 / m,
@@ -222,7 +213,7 @@ fn main() {
             } else {
                 format!(
                     "; CPU time per evaluation: {:.2} s",
-                    median(&mut cpus) / 2.0
+                    median(cpus.clone()) / 2.0
                 )
             }
         );

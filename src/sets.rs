@@ -113,7 +113,8 @@ pub struct Outcome {
     pub median_wall_per_simulated_s: f64,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// Median of `v` (the mean of the middle two for an even count; NaN when empty).
+pub fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return f64::NAN;
     }
