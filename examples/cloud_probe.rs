@@ -343,6 +343,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("particles at start: {}", sim.sample().particles);
     let (mut allocs, mut counted) = (0usize, 0u64);
     let mut opening_range = [(f32::MAX, f32::MIN); 2];
+    // Path length from the centre sampled every 0.1 s: a speed that a circling swimmer keeps,
+    // where net displacement over a circle is near zero.
+    let path_every = ((0.1 / settings.dt as f64).round() as u64).max(1);
+    let (mut path, mut path_last) = (0.0f64, sim.pose().center);
     for i in 1..=steps {
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         sim.step()?;
@@ -362,7 +366,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let pose = sim.pose();
         heading += wrap_angle(pose.heading - last);
         last = pose.heading;
+        if i > start_step && (i - start_step).is_multiple_of(path_every) {
+            path += pose.center.distance(path_last) as f64;
+            path_last = pose.center;
+        }
         if i == start_step {
+            path_last = pose.center;
             p0 = pose.center;
             h0 = heading;
             dir0 = Vec2::from_angle(heading);
@@ -416,11 +425,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let pose = sim.pose();
     let d = pose.center - p0;
     println!(
-        "{:?} {:?}: forward speed {:.4} m/s, speed {:.4} m/s, turn rate {:.4} rad/s over {:.2} s; {:.3} ms/step overall, {:.3} ms/step after start",
+        "{:?} {:?}: forward speed {:.4} m/s, speed {:.4} m/s, path speed {:.4} m/s, turn rate {:.4} rad/s over {:.2} s; {:.3} ms/step overall, {:.3} ms/step after start",
         args.env,
         args.swimmer,
         d.dot(dir0) as f64 / active,
         d.length() as f64 / active,
+        path / active,
         (heading - h0) as f64 / active,
         active,
         1e3 * clock.elapsed().as_secs_f64() / steps as f64,

@@ -127,6 +127,44 @@ pub fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// Ranks of `v` from 1 (smallest), ties sharing the mean of their ranks.
+pub fn ranks(v: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..v.len()).collect();
+    order.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+    let mut r = vec![0.0; v.len()];
+    let mut i = 0;
+    while i < order.len() {
+        let mut j = i;
+        while j + 1 < order.len() && v[order[j + 1]] == v[order[i]] {
+            j += 1;
+        }
+        let mean = (i + j) as f64 / 2.0 + 1.0;
+        for &k in &order[i..=j] {
+            r[k] = mean;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+/// Spearman's rank correlation of `a` and `b` (Pearson's correlation of their ranks; NaN for
+/// fewer than two pairs, unequal lengths or a constant side).
+pub fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() != b.len() || a.len() < 2 {
+        return f64::NAN;
+    }
+    let (ra, rb) = (ranks(a), ranks(b));
+    let n = a.len() as f64;
+    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in ra.iter().zip(&rb) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    sab / (saa * sbb).sqrt()
+}
+
 /// The outcome of `summary`'s finished runs.
 pub fn outcome(summary: &SetSummary) -> Outcome {
     let s: Vec<_> = summary.runs.iter().map(|r| r.summary).collect();
@@ -276,4 +314,30 @@ pub fn particle_band(dir: &Path, summary: &SetSummary) -> RunnerResult<Option<Pa
         }
     }
     Ok(band)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranks_share_ties() {
+        assert_eq!(ranks(&[3.0, 1.0, 3.0, 2.0]), vec![3.5, 1.0, 3.5, 2.0]);
+    }
+
+    #[test]
+    fn spearman_of_known_pairs() {
+        // Monotone, in either direction, whatever the scale: ±1 exactly.
+        let a = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let b = [0.1, 4.0, 9.0, 50.0, 51.0];
+        assert_eq!(spearman(&a, &b), 1.0);
+        let c: Vec<f64> = b.iter().map(|x| -x).collect();
+        assert_eq!(spearman(&a, &c), -1.0);
+        // Without ties ρ = 1 − 6 Σd² / (n(n² − 1)): one swap, Σd² = 2, ρ = 1 − 12/120 = 0.9.
+        let d = [1.0, 3.0, 2.0, 4.0, 5.0];
+        let e = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert!((spearman(&d, &e) - 0.9).abs() < 1e-12);
+        assert!(spearman(&a, &[1.0; 5]).is_nan());
+        assert!(spearman(&a[..1], &b[..1]).is_nan());
+    }
 }
