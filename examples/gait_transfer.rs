@@ -41,6 +41,10 @@ struct Cli {
     /// Reduced environments to compare with the tank: any of open, cloud, drag.
     #[arg(long, value_delimiter = ',', default_value = "open")]
     envs: Vec<String>,
+    /// Another environment to compare, as `NAME=RON` (an `EnvironmentDef` in RON, e.g.
+    /// `fill26=OpenWater(fill: 2.6, ring_hold_time: 0.01)`); repeatable.
+    #[arg(long)]
+    extra: Vec<String>,
     /// Worker threads [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
@@ -78,6 +82,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut s = base.clone();
         s.environment = environment(name)?;
         specs.push((name.clone(), s));
+    }
+    let mut names = cli.envs.clone();
+    for e in &cli.extra {
+        let (name, ron_text) = e
+            .split_once('=')
+            .ok_or_else(|| format!("--extra {e:?}: expected NAME=RON"))?;
+        if name.is_empty() || name.contains(',') || names.iter().any(|n| n == name) {
+            return Err(
+                format!("--extra {e:?}: NAME must be new, non-empty and without commas").into(),
+            );
+        }
+        // The scenario files' RON dialect: `OpenWater(fill: 2.6)` for a variant's struct.
+        let env: EnvironmentDef = ron::Options::default()
+            .with_default_extension(
+                ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES
+                    | ron::extensions::Extensions::IMPLICIT_SOME,
+            )
+            .from_str(ron_text)
+            .map_err(|err| format!("--extra {name}: {err}"))?;
+        let mut s = base.clone();
+        s.environment = env;
+        specs.push((name.to_string(), s));
+        names.push(name.to_string());
     }
     for (name, s) in &specs {
         s.validate().map_err(|e| format!("{name}: {e}"))?;
@@ -166,13 +193,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cli.gaits, cli.duration
     );
     print!("{:>4} {:>8}", "gait", "tank");
-    for name in &cli.envs {
+    for name in &names {
         print!(" {name:>8}");
     }
     println!();
     for (g, t) in tank.iter().enumerate() {
         print!("{g:4} {t:8.3}");
-        for name in &cli.envs {
+        for name in &names {
             print!(" {:8.3}", done[&(g, name.clone())]);
         }
         println!();
@@ -181,7 +208,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     tank_order.sort_by(|&a, &b| tank[b].total_cmp(&tank[a]));
     let tank_rank = |g: usize| tank_order.iter().position(|&x| x == g).map(|r| r + 1);
     println!("\nagainst the tank:");
-    for name in &cli.envs {
+    for name in &names {
         let both: Vec<usize> = (0..cli.gaits)
             .filter(|&g| tank[g].is_finite() && done[&(g, name.clone())].is_finite())
             .collect();
