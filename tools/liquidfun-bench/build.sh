@@ -40,6 +40,8 @@ done | LF_FLAGS="$flags" xargs -r -P "$(nproc)" -n 2 sh -c 'g++ $LF_FLAGS -DDEBU
 ar rcs "$out/libliquidfun.a" "$out"/obj/*.o
 # shellcheck disable=SC2086 # flags is a list
 g++ $flags -DDEBUG=0 -DNDEBUG -I "$src" "$here/bench.cpp" "$out/libliquidfun.a" -o "$out/lfbench"
+# shellcheck disable=SC2086
+g++ $flags -DDEBUG=0 -DNDEBUG -I "$src" "$here/swimmer.cpp" "$out/libliquidfun.a" -o "$out/lfswimmer"
 ref="$root/tests/data/liquidfun/trace_dambreak.csv"
 "$out/lfbench" dambreak > "$out/dambreak.csv"
 if cmp -s <(tr -d '\r' < "$ref") "$out/dambreak.csv"; then
