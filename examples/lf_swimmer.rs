@@ -11,7 +11,7 @@
 //! `trace SIDE X0 STEPS [EVERY]`: step, centroid, mass centre and its velocity, live particles;
 //! `bodies SIDE X0 STEPS`: every body's state every step; `wall SIDE X0 SECONDS`: peak centroid
 //! speed over 0.14 s windows, farthest x and rebound (tests/wall_hard_case.rs `tank_run`),
-//! and the peak mass-centre speed (every step);
+//! the peak mass-centre speed (every step) and the first wall contact;
 //! `dry`: the dry kick (`dry_wall_kick`). `--mode parallel` steps the fluid in the default
 //! parallel order instead of liquidfun's (`LiquidfunOrder`, the default here).
 
@@ -265,9 +265,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 far = far.max(c.x);
                 rebound = rebound.max(far - c.x);
             }
+            let contact = sim
+                .wall_contact()
+                .first
+                .map_or("none".to_string(), |t| format!("{t:.3} s"));
             println!(
                 "{mode:?}: peak {peak:.2} m/s, farthest {far:.2} m, rebound {rebound:.2} m, \
-                 actuator force {force:.0} N, mass-centre peak {mass_peak:.2} m/s"
+                 actuator force {force:.0} N, mass-centre peak {mass_peak:.2} m/s, \
+                 first wall contact {contact}"
             );
         }
         Command::Dry => {

@@ -26,6 +26,8 @@
 //! in rebound: their Gauss–Seidel orders differ, and the tank's chaotic water makes single
 //! runs scatter.
 
+mod common;
+
 use glam::Vec2;
 use shoal_env::{Environment, Simulation, StepSettings, Swimmer, SwimmerSpec, Tank, TankDef};
 use shoal_particles::SolverMode;
@@ -231,6 +233,70 @@ fn the_wall_kick_needs_no_water() {
     eprintln!("no water: peak mass-centre speed {peak:.2} m/s, actuator force {force:.0} N");
     // Far above anything the strokes reach in open water (below 2 m/s): 10 m/s.
     assert!(peak > 10.0, "peak mass-centre speed {peak} m/s");
+}
+
+/// liquidfun itself is shot back, and `LiquidfunOrder` is liquidfun here: the sync gait from
+/// the centre of the 8 m tank as liquidfun 1.1 ran it (`trace_swimmer_tank8.csv`, printed by
+/// tools/liquidfun-bench/swimmer.cpp: centroid, mass centre and its velocity, live particles
+/// every 10 steps to 5.5 s, through the wall contact at 3.7 s and the rebound) is reproduced
+/// with zero differing values, and the file's own centroid samples (those of `tank_run`, every
+/// 10 ms) give liquidfun's peak and rebound: 6.57 m/s and 5.55 m, beyond the bounds the
+/// ignored tests above ask for (3.5 m/s, 3 m). About 4 s (5,500 steps of 3,666 particles).
+#[test]
+fn liquidfun_is_shot_back_and_liquidfun_order_reproduces_it() {
+    let table = common::read_trace("trace_swimmer_tank8.csv");
+    let def = TankDef {
+        side: 8.0,
+        ..TankDef::default()
+    };
+    let env = Box::new(Tank::new(def).unwrap());
+    let settings = StepSettings {
+        particle_mode: SolverMode::LiquidfunOrder,
+        ..StepSettings::default()
+    };
+    let source = Vec2::new(100.0, 0.0);
+    let mut sim = Simulation::new(&sync_gait(), Vec2::ZERO, 0.0, env, source, settings).unwrap();
+    let bodies = sim.swimmer().bodies();
+    let mut centroids = Vec::with_capacity(table.rows.len());
+    for row in &table.rows {
+        let step = row[table.col("step")] as u64;
+        sim.run(step - sim.steps()).unwrap();
+        let (mut m, mut c, mut p) = (0.0f32, Vec2::ZERO, Vec2::ZERO);
+        for &b in &bodies {
+            let body = sim.world().body(b);
+            m += body.mass();
+            c += body.mass() * body.world_center();
+            p += body.mass() * body.linear_velocity();
+        }
+        let (centroid, mc, mv) = (sim.pose().center, c / m, p / m);
+        let particles = sim.environment().fluid().unwrap().live_count();
+        let ours = [centroid.x, centroid.y, mc.x, mc.y, mv.x, mv.y, particles as f32];
+        let names = ["cx", "cy", "mx", "my", "mvx", "mvy", "particles"];
+        for (name, value) in names.iter().zip(ours) {
+            // %.9g round-trips an f32 exactly, so equality is bit for bit.
+            let reference = row[table.col(name)] as f32;
+            assert_eq!(value, reference, "step {step}: {name}");
+        }
+        let i = table.col("cx");
+        centroids.push(Vec2::new(row[i] as f32, row[i + 1] as f32));
+    }
+    // tank_run's measures, on liquidfun's samples (row k + 1 is tank_run's sample k).
+    let (mut peak, mut far, mut rebound) = (0.0f32, f32::MIN, 0.0f32);
+    let mut trail = [centroids[0]; WINDOW];
+    for (i, &c) in centroids[1..].iter().enumerate() {
+        if i >= 70 + WINDOW {
+            peak = peak.max((c - trail[i % WINDOW]).length() / (WINDOW as f32 * 0.01));
+        }
+        trail[i % WINDOW] = c;
+        far = far.max(c.x);
+        rebound = rebound.max(far - c.x);
+    }
+    eprintln!("liquidfun: peak {peak:.2} m/s, farthest {far:.2} m, rebound {rebound:.2} m");
+    assert!(far > 2.0, "no wall reached: farthest {far} m");
+    assert!(
+        peak > 3.5 && rebound >= 3.0,
+        "liquidfun not shot back: {peak} m/s, rebound {rebound} m"
+    );
 }
 
 /// The sync gait with its actuated sides limited to `max_force` (N).

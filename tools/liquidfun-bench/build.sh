@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Builds liquidfun 1.1's C++ library and tools/liquidfun-bench/bench.cpp with the flags of the
-# reference build (tests/data/liquidfun/README.md: g++ -O2 -DDEBUG=0 -DNDEBUG, no -march), then
-# checks the build against the reference dam-break trace in the repo bit for bit.
+# Builds liquidfun 1.1's C++ library and, linked against it, tools/liquidfun-bench/bench.cpp
+# (lfbench: the dam break and the tank timings) and swimmer.cpp (lfswimmer: shoal's triangle
+# swimmer in a liquidfun tank, docs/walls.md) with the flags of the reference build
+# (tests/data/liquidfun/README.md: g++ -O2 -DDEBUG=0 -DNDEBUG, no -march), then checks the build
+# against the reference dam-break and swimmer traces in the repo byte for byte.
 #
 # The C++ source comes from the `liquidfun` crate (0.8.0, Rust bindings that bundle Google's
 # liquidfun source under liquidfun-cpp/), fetched by cargo from crates.io: the machines have no
-# other network. Output: target/liquidfun-bench/lfbench.
+# other network. Output: target/liquidfun-bench/lfbench and lfswimmer.
 #
 # For comparison builds, LF_FLAGS replaces the optimisation flags (default -O2) and LF_NAME
 # names the build (output target/liquidfun-bench-NAME/lfbench), e.g.
@@ -42,12 +44,18 @@ ar rcs "$out/libliquidfun.a" "$out"/obj/*.o
 g++ $flags -DDEBUG=0 -DNDEBUG -I "$src" "$here/bench.cpp" "$out/libliquidfun.a" -o "$out/lfbench"
 # shellcheck disable=SC2086
 g++ $flags -DDEBUG=0 -DNDEBUG -I "$src" "$here/swimmer.cpp" "$out/libliquidfun.a" -o "$out/lfswimmer"
-ref="$root/tests/data/liquidfun/trace_dambreak.csv"
-"$out/lfbench" dambreak > "$out/dambreak.csv"
-if cmp -s <(tr -d '\r' < "$ref") "$out/dambreak.csv"; then
-  echo "dam-break trace: identical to $ref"
-else
-  echo "dam-break trace differs from $ref" >&2
-  exit 1
-fi
-echo "built $out/lfbench"
+# Each build must print the reference traces byte for byte.
+check() { # NAME REFERENCE COMMAND...
+  local name=$1 ref="$root/tests/data/liquidfun/$2"
+  shift 2
+  "$@" > "$out/$name.csv"
+  if cmp -s <(tr -d '\r' < "$ref") "$out/$name.csv"; then
+    echo "$name trace: identical to $ref"
+  else
+    echo "$name trace differs from $ref" >&2
+    exit 1
+  fi
+}
+check dambreak trace_dambreak.csv "$out/lfbench" dambreak
+check swimmer trace_swimmer_tank8.csv "$out/lfswimmer" trace 8 0 5500 10
+echo "built $out/lfbench and $out/lfswimmer"

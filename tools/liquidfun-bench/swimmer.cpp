@@ -19,7 +19,8 @@
 //                                          runs part)
 //   lfswimmer wall SIDE X0 SECONDS         peak centroid speed over 0.14 s windows, farthest x
 //                                          and rebound, as tests/wall_hard_case.rs `tank_run`,
-//                                          and the peak mass-centre speed (every step)
+//                                          the peak mass-centre speed (every step) and the
+//                                          first wall contact
 //   lfswimmer dry                          the dry kick: the 8 m tank's walls, no water, the
 //                                          centroid 1.4 m from the wall, peak mass-centre speed
 //                                          over 3 s, as `dry_wall_kick`
@@ -143,7 +144,7 @@ static Swimmer build_swimmer(b2World& w, b2Vec2 center, float heading) {
 }
 
 // shoal::env::tank::build_walls: four boxes of thickness `thickness` outside the interior.
-static void build_walls(b2World& w, float side, float thickness) {
+static b2Body* build_walls(b2World& w, float side, float thickness) {
   b2BodyDef bd;
   b2Body* body = w.CreateBody(&bd);
   float h = 0.5f * side, t = 0.5f * thickness;
@@ -160,6 +161,7 @@ static void build_walls(b2World& w, float side, float thickness) {
     fd.shape = &s;
     body->CreateFixture(&fd);
   }
+  return body;
 }
 
 // Tank::setup's water: `groups` overlapping groups filling the interior, then the particles
@@ -195,12 +197,14 @@ struct Scene {
   b2World world{b2Vec2(0.0f, 0.0f)};
   Swimmer swimmer;
   b2ParticleSystem* fluid = nullptr;
+  b2Body* walls = nullptr;
   long steps = 0;
+  long first_contact = -1;  // first step that ended with a swimmer body touching the walls
 
   // SIDE > 0: the tank of that side with water; otherwise the 8 m tank's walls and no water.
   Scene(float side, b2Vec2 start, bool water) {
     swimmer = build_swimmer(world, start, 0.0f);
-    build_walls(world, side, 1.0f);
+    walls = build_walls(world, side, 1.0f);
     if (water) fluid = fill_tank(world, swimmer, side, 2);
   }
 
@@ -210,6 +214,11 @@ struct Scene {
     swimmer.springs[1]->SetLength(rest);
     world.Step(kDt, 1, 1, 1);
     ++steps;
+    if (first_contact < 0)
+      for (b2Contact* c = world.GetContactList(); c; c = c->GetNext())
+        if (c->IsTouching() && (c->GetFixtureA()->GetBody() == walls ||
+                                c->GetFixtureB()->GetBody() == walls))
+          first_contact = steps;
   }
 
   b2Body* body(int i) const { return swimmer.all[i]; }
@@ -310,8 +319,11 @@ int main(int argc, char** argv) {
       far = b2Max(far, c.x);
       rebound = b2Max(rebound, far - c.x);
     }
+    char contact[32] = "none";
+    if (s.first_contact >= 0) snprintf(contact, sizeof contact, "%.3f s", s.first_contact * (double)kDt);
     printf("liquidfun: peak %.2f m/s, farthest %.2f m, rebound %.2f m, actuator force %.0f N, "
-           "mass-centre peak %.2f m/s\n", peak, far, rebound, force, mass_peak);
+           "mass-centre peak %.2f m/s, first wall contact %s\n", peak, far, rebound, force,
+           mass_peak, contact);
     return 0;
   }
   if (!strcmp(mode, "dry")) {
