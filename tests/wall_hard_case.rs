@@ -5,12 +5,13 @@
 //! (0.005 kg/m²) is far too light to cushion it: its scales reach the wall in both solver
 //! modes. The rigid contact holds the front while the actuated sides push the rest off the
 //! wall: measured in the 8 m tank, the centroid leaves the wall at up to 6.6 m/s (0.14 s
-//! windows; up to 12.7 m/s mass-centre velocity), in `LiquidfunOrder` as in `Parallel`, and
-//! the fluid's share of the kick is about a hundredth (docs/walls.md, "Why it
+//! windows; up to 12.7 m/s mass-centre velocity), in liquidfun 1.1 itself (its run kept as
+//! `trace_swimmer_tank8.csv`), in `LiquidfunOrder` (which reproduces that run bit for bit) as in
+//! `Parallel`, and the fluid's share of the kick is about a hundredth (docs/walls.md, "Why it
 //! happens"). Whatever stops the front node at the wall takes its stroke momentum, so no
 //! contact model removes the push-off; evaluations end a trial at the wall instead
 //! (`Walls::EndTrial`, tests/wall_trials.rs). The tests that state the behaviour the model lacks
-//! fail in both modes and are ignored (they print what they measure); the two that pin the
+//! fail in both modes and are ignored (they print what they measure); the three that pin the
 //! cause pass.
 //! A force limit on the actuated sides (`EdgeSpring::max_force`) does not remove the kick: the
 //! actuators push off the wall with no more force than they use in open water (6.2 kN for the
@@ -22,7 +23,8 @@
 //!
 //! Tolerances: 3.5 m/s is two and a half times the gait's free swimming speed (1.4 m/s in the
 //! 20 m tank; 1.95 m/s peak over 0.14 s windows in the 8 m tank run not shot back); a 3 m rebound is
-//! well beyond the 2 m liquidfun-order rebound of the 20 m tank. The modes may differ by 30 %
+//! well beyond liquidfun's 1.95 m rebound in the 20 m tank (from the centre, which meets the wall
+//! at a kind phase; docs/walls.md). The modes may differ by 30 %
 //! in rebound: their Gauss–Seidel orders differ, and the tank's chaotic water makes single
 //! runs scatter.
 
@@ -270,7 +272,15 @@ fn liquidfun_is_shot_back_and_liquidfun_order_reproduces_it() {
         }
         let (centroid, mc, mv) = (sim.pose().center, c / m, p / m);
         let particles = sim.environment().fluid().unwrap().live_count();
-        let ours = [centroid.x, centroid.y, mc.x, mc.y, mv.x, mv.y, particles as f32];
+        let ours = [
+            centroid.x,
+            centroid.y,
+            mc.x,
+            mc.y,
+            mv.x,
+            mv.y,
+            particles as f32,
+        ];
         let names = ["cx", "cy", "mx", "my", "mvx", "mvy", "particles"];
         for (name, value) in names.iter().zip(ours) {
             // %.9g round-trips an f32 exactly, so equality is bit for bit.

@@ -1,7 +1,8 @@
 // Side-by-side harness for liquidfun 1.1 (tools/liquidfun-bench/build.sh builds it from the
 // `liquidfun` crate's bundled C++ source), with the scene settings of the reference traces
 // (tests/data/liquidfun/README.md). `lfbench dambreak` prints the reference dam-break trace;
-// `lfbench tank SIDE GROUPS WARMUP STEPS` prints fluid_tank's RESULT line.
+// `lfbench tank SIDE GROUPS WARMUP STEPS` prints fluid_tank's RESULT line. The swimmer at the
+// tank wall is swimmer.cpp (lfswimmer).
 #include <Box2D/Box2D.h>
 #include <chrono>
 #include <cstdio>
