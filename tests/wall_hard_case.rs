@@ -243,7 +243,7 @@ fn the_wall_kick_needs_no_water() {
 /// every 10 steps to 5.5 s, through the wall contact at 3.7 s and the rebound) is reproduced
 /// with zero differing values, and the file's own centroid samples (those of `tank_run`, every
 /// 10 ms) give liquidfun's peak and rebound: 6.57 m/s and 5.55 m, beyond the bounds the
-/// ignored tests above ask for (3.5 m/s, 3 m). About 4 s (5,500 steps of 3,666 particles).
+/// ignored tests above ask for (3.5 m/s, 3 m). Some seconds (5,500 steps of 3,666 particles).
 #[test]
 fn liquidfun_is_shot_back_and_liquidfun_order_reproduces_it() {
     let table = common::read_trace("trace_swimmer_tank8.csv");

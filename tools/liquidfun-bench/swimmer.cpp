@@ -14,7 +14,7 @@
 // count times dt rounded to f32) and `Step(0.001, 1, 1, 1)`.
 //
 //   lfswimmer trace SIDE X0 STEPS [EVERY]  CSV every EVERY steps (1): step, centroid, mass
-//                                          centre and its velocity, particle count
+//                                          centre and its velocity, live particles
 //   lfswimmer bodies SIDE X0 STEPS         every body's state every step (to find where two
 //                                          runs part)
 //   lfswimmer wall SIDE X0 SECONDS         peak centroid speed over 0.14 s windows, farthest x
