@@ -389,20 +389,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .map(|v| v.length())
                     .fold(0.0, f32::max)
             });
-            let (nw, nv, nn) = sim.environment().fluid().map_or((0.0, Vec2::ZERO, 0), |f| {
-                let (mut w, mut v, mut n) = (0.0f32, Vec2::ZERO, 0usize);
-                for s in 0..f.len() {
-                    if f.colors()[s] != 3 && f.positions()[s].distance(pose.center) < args.near {
-                        w += f.weights()[s];
-                        v += f.velocities()[s];
-                        n += 1;
-                    }
-                }
-                let k = n.max(1) as f32;
-                (w / k, v / k, n)
-            });
+            let (nw, nv, nn, nv2) =
+                sim.environment()
+                    .fluid()
+                    .map_or((0.0, Vec2::ZERO, 0, 0.0), |f| {
+                        let (mut w, mut v, mut n, mut v2) = (0.0f32, Vec2::ZERO, 0usize, 0.0f32);
+                        for s in 0..f.len() {
+                            if f.colors()[s] != 3
+                                && f.positions()[s].distance(pose.center) < args.near
+                            {
+                                w += f.weights()[s];
+                                v += f.velocities()[s];
+                                v2 += f.velocities()[s].length_squared();
+                                n += 1;
+                            }
+                        }
+                        let k = n.max(1) as f32;
+                        (w / k, v / k, n, v2 / k)
+                    });
+            // The spread of the near water's velocities about their mean: the fluid's agitation.
+            let agitation = (nv2 - nv.length_squared()).max(0.0).sqrt();
             println!(
-                "t {:5.2} s  fastest particle {vmax:.1} m/s  near: n {nn} mean weight {nw:.3} water v ({:5.2}, {:5.2})",
+                "t {:5.2} s  fastest particle {vmax:.1} m/s  near: n {nn} mean weight {nw:.3} water v ({:5.2}, {:5.2}) agitation {agitation:.3} m/s",
                 sim.time(),
                 nv.x,
                 nv.y
