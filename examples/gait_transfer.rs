@@ -227,9 +227,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .take(3)
             .map(|&g| format!("{g} (tank rank {})", tank_rank(g).unwrap_or(0)))
             .collect();
+        // 90 % bootstrap interval of the correlation: how much 32 gaits can tell.
+        let mut boot = rand_pcg::Pcg64::seed_from_u64(cli.seed);
+        let mut rhos: Vec<f64> = (0..2000)
+            .map(|_| {
+                let pick: Vec<usize> = (0..both.len())
+                    .map(|_| boot.gen_range(0..both.len()))
+                    .collect();
+                let a: Vec<f64> = pick.iter().map(|&i| r[i]).collect();
+                let b: Vec<f64> = pick.iter().map(|&i| t[i]).collect();
+                shoal::sets::spearman(&a, &b)
+            })
+            .filter(|x| x.is_finite())
+            .collect();
+        rhos.sort_by(f64::total_cmp);
+        let q = |x: f64| rhos[((rhos.len() - 1) as f64 * x).round() as usize];
         println!(
-            "{name:>6}: Spearman {:.3} over {} gaits; median speed ratio to the tank {:.2} (gaits moving > 0.05 m/s in the tank); its 3 best: {}",
+            "{name:>6}: Spearman {:.3} (90 % bootstrap {:.2} to {:.2}) over {} gaits; median speed ratio to the tank {:.2} (gaits moving > 0.05 m/s in the tank); its 3 best: {}",
             shoal::sets::spearman(&r, &t),
+            q(0.05),
+            q(0.95),
             both.len(),
             ratio,
             top.join(", ")
