@@ -1,6 +1,7 @@
 //! The rigid bodies as the fluid sees them: a snapshot the caller fills before each fluid step
 //! and reads velocities back from afterwards (particles never step bodies).
 
+use crate::clearance::Clearance;
 use glam::Vec2;
 use shoal_rigid::math::cross;
 use shoal_rigid::settings::AABB_EXTENSION;
@@ -65,6 +66,8 @@ pub struct FluidFixture {
     pub shape: Shape,
     /// Tight bounding box over both transforms, m (set by the fluid step).
     pub(crate) aabb: Aabb,
+    /// The step's clearance tests (set by the fluid step).
+    pub(crate) clearance: Clearance,
 }
 
 /// The bodies near the fluid, with reusable buffers: `clear` and refill each step.
@@ -164,6 +167,7 @@ impl FluidBodies {
             key,
             shape,
             aabb: Aabb::new(Vec2::ZERO, Vec2::ZERO),
+            clearance: Clearance::default(),
         });
     }
 
@@ -186,7 +190,8 @@ impl FluidBodies {
         (&mut self.bodies, &self.fixtures)
     }
 
-    /// Computes each fixture's bounding box over both transforms (Box2D's swept proxy box).
+    /// Computes each fixture's bounding box over both transforms (Box2D's swept proxy box) and
+    /// its clearance tests.
     pub(crate) fn prepare(&mut self) {
         for f in &mut self.fixtures {
             let b = &self.bodies[f.body as usize];
@@ -196,6 +201,12 @@ impl FluidBodies {
             } else {
                 now.union(&f.shape.compute_aabb(&b.previous_transform))
             };
+            f.clearance = Clearance::new(
+                &f.shape,
+                &b.transform,
+                &b.previous_transform,
+                b.world_center,
+            );
         }
     }
 }

@@ -77,6 +77,14 @@ pub(crate) fn update_body_contacts(
         let aabb = fixture.aabb();
         keys_in_box(keys, aabb.lower, aabb.upper, k.inv_diameter, |a| {
             let ap = pos[a];
+            // Most particles of the box are provably beyond contact range: skip the exact
+            // distance, which would find no contact.
+            if fixture.clearance.clear_of(ap, k.diameter) {
+                debug_assert!(
+                    fixture.shape.compute_distance(&body.transform, ap).distance >= k.diameter
+                );
+                return;
+            }
             let pd = fixture.shape.compute_distance(&body.transform, ap);
             if pd.distance < k.diameter {
                 let n = pd.normal;
@@ -183,7 +191,16 @@ impl NearPass<'_> {
             if !window.contains(key) {
                 continue;
             }
+            // A particle provably clear of the fixture by more than its ray's reach is not hit
+            // (`ray_step` would return `None`, which changes nothing below).
+            let reach = fixture
+                .clearance
+                .ray_reach(ap, nv, k.dt, self.first_iteration);
             let body = &self.bodies[fixture.body as usize];
+            if fixture.clearance.clear_of(ap, reach) {
+                debug_assert!(ray_step(fixture, body, k, self.first_iteration, ap, nv).is_none());
+                continue;
+            }
             let hit = ray_step(fixture, body, k, self.first_iteration, ap, nv);
             if !fixture.fat_aabb().overlaps(&own) {
                 if hit.is_some() {
@@ -336,7 +353,7 @@ pub(crate) fn solve_collision(
 
 /// Ray start on the first sub-step: the particle carried along with the body's motion over the
 /// previous step (circles re-rotate about their centre of mass, as liquidfun does).
-fn carried_start(shape: &Shape, body: &crate::bodies::FluidBody, ap: Vec2) -> Vec2 {
+pub(crate) fn carried_start(shape: &Shape, body: &crate::bodies::FluidBody, ap: Vec2) -> Vec2 {
     let xf0 = &body.previous_transform;
     let xf = &body.transform;
     let mut p1 = xf0.apply_inv(ap);

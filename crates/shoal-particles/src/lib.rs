@@ -30,6 +30,7 @@
 
 mod awake;
 pub mod bodies;
+mod clearance;
 pub mod config;
 mod contact;
 pub mod coupling;
