@@ -136,13 +136,13 @@ impl Clearance {
         }
     }
 
-    /// True only when `p` is farther than `gap` from one of the polygon's face lines, or from
-    /// the circle's disc, with margin. Then the shape's `compute_distance(p)` is at least
+    /// How far `p` is provably clear of the shape: beyond one of the polygon's face lines, or
+    /// outside the circle's disc, less a margin for rounding; minus infinity for other shapes
+    /// and for any NaN. When `gap < room(p)`, the shape's `compute_distance(p)` is at least
     /// `gap`, and no segment within `gap` of `p` meets the shape, so its `ray_cast` misses.
-    /// False for any NaN.
     #[inline]
-    pub fn clear_of(&self, p: Vec2, gap: f32) -> bool {
-        match self.kind {
+    pub fn room(&self, p: Vec2) -> f32 {
+        let room = match self.kind {
             Kind::Faces {
                 origin,
                 nx,
@@ -157,31 +157,46 @@ impl Clearance {
                 if wide {
                     e = e.max((nx[1] * d.x + ny[1] * d.y - offset[1]).max_element());
                 }
-                e > gap + margin
+                e - margin
             }
             Kind::Disc { center, radius } => {
                 let d = p - center;
-                let r = radius + gap + DISC_ABS + DISC_REL * l1(d);
-                d.length_squared() > r * r
+                d.length() - radius - (DISC_ABS + DISC_REL * l1(d))
             }
-            Kind::Unknown => false,
-        }
+            Kind::Unknown => f32::NEG_INFINITY,
+        };
+        // `max` drops a NaN operand: NaN becomes minus infinity, never clear.
+        room.max(f32::NEG_INFINITY)
+    }
+
+    /// True only when `gap < room(p)` (see [`Clearance::room`]).
+    #[inline]
+    pub fn clear_of(&self, p: Vec2, gap: f32) -> bool {
+        gap < self.room(p)
+    }
+
+    /// How far from the particle at `p` the first sub-step's carried ray start can lie
+    /// (`coupling::carried_start`), with its rounding.
+    #[inline]
+    pub fn carry(&self, p: Vec2) -> f32 {
+        self.carry_const + self.carry_rate * l1(p - self.previous_origin)
     }
 
     /// How far from `p` the ray `SolveCollision` casts for a particle at `p` moving at `v` can
     /// reach (`coupling::ray_step`): its end `p + dt v`, and on the first sub-step its start
-    /// carried with the body, with their rounding.
+    /// carried with the body ([`Clearance::carry`]).
     #[inline]
     pub fn ray_reach(&self, p: Vec2, v: Vec2, dt: f32, carried: bool) -> f32 {
-        let step = dt * l1(v);
-        let start = if carried {
-            self.carry_const + self.carry_rate * l1(p - self.previous_origin)
-        } else {
-            0.0
-        };
-        // A sum, not a maximum, so that a NaN velocity makes the reach NaN (never clear).
-        step + start + ROUND_REL * (1.0 + l1(p))
+        let start = if carried { self.carry(p) } else { 0.0 };
+        ray_end_reach(p, v, dt) + start
     }
+}
+
+/// How far from `p` the end `p + dt v` of a particle's ray can lie, with its rounding (a NaN
+/// velocity gives NaN, never clear).
+#[inline]
+pub(crate) fn ray_end_reach(p: Vec2, v: Vec2, dt: f32) -> f32 {
+    dt * l1(v) + ROUND_REL * (1.0 + l1(p))
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! `SolveCollision` (§7).
 
 use crate::bodies::{FluidBodies, FluidBody, FluidFixture};
+use crate::clearance::ray_end_reach;
 use crate::config::StepConsts;
 use crate::grid::{keys_in_box, Grid, KeyWindow};
 use crate::storage::Particles;
@@ -42,7 +43,9 @@ pub(crate) fn particle_bounds(pos: &[Vec2]) -> Aabb {
 
 /// Rebuilds `out` from scratch: per fixture (snapshot order), per particle in key order.
 /// Fixtures are searched in parallel if asked, each into its own list of `scratch`; the lists
-/// are joined in fixture order, so the result does not depend on it.
+/// are joined in fixture order, so the result does not depend on it. With `marked` (this
+/// sub-step's [`NearFixtures::mark`]), each fixture's particles are read from its candidates
+/// instead of searched again.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn update_body_contacts(
     pos: &[Vec2],
@@ -53,6 +56,7 @@ pub(crate) fn update_body_contacts(
     out: &mut Vec<BodyContact>,
     scratch: &mut Vec<Vec<BodyContact>>,
     parallel: bool,
+    marked: Option<&NearFixtures>,
 ) {
     out.clear();
     let nf = bodies.fixtures().len();
@@ -74,12 +78,11 @@ pub(crate) fn update_body_contacts(
             return;
         }
         let body = &bodies.bodies()[fixture.body as usize];
-        let aabb = fixture.aabb();
-        keys_in_box(keys, aabb.lower, aabb.upper, k.inv_diameter, |a| {
+        let mut contact = |a: usize, room: f32| {
             let ap = pos[a];
             // Most particles of the box are provably beyond contact range: skip the exact
             // distance, which would find no contact.
-            if fixture.clearance.clear_of(ap, k.diameter) {
+            if k.diameter < room {
                 debug_assert!(
                     fixture.shape.compute_distance(&body.transform, ap).distance >= k.diameter
                 );
@@ -99,7 +102,17 @@ pub(crate) fn update_body_contacts(
                     mass: if inv_m > 0.0 { 1.0 / inv_m } else { 0.0 },
                 });
             }
-        });
+        };
+        if let Some(near) = marked {
+            for &(a, room) in &near.candidates[fi] {
+                contact(a as usize, room);
+            }
+        } else {
+            let aabb = fixture.aabb();
+            keys_in_box(keys, aabb.lower, aabb.upper, k.inv_diameter, |a| {
+                contact(a, fixture.clearance.room(pos[a]))
+            });
+        }
     };
     if parallel && !crate::pool::serial() {
         scratch[..nf].par_iter_mut().enumerate().for_each(work);
@@ -111,14 +124,23 @@ pub(crate) fn update_body_contacts(
     }
 }
 
-/// Particles inside some fixture's [`solve_collision`] search box: a flag per slot (all false
-/// between steps) and the flagged slots, with each fixture's search window. The parallel mode
-/// moves every other particle in the damping pass, and these ones there too after their
-/// `SolveCollision` (see [`NearPass`]).
+/// Particles inside some fixture's [`solve_collision`] search box: per slot, a mask of the
+/// fixtures whose box holds it (all zero between steps), and the marked slots, with each
+/// fixture's search window. The parallel mode moves every other particle in the damping pass,
+/// and these ones there too after their `SolveCollision` (see [`NearPass`]).
 #[derive(Default)]
 pub(crate) struct NearFixtures {
-    pub flag: Vec<bool>,
+    /// Bit `f` for fixture `f`; bit 63 for fixture 63 and every later one (those are told
+    /// apart by their windows).
+    pub mask: Vec<u64>,
+    /// Per marked slot, the least over those fixtures of how far beyond its carried ray start
+    /// the particle is clear of the fixture ([`crate::clearance::Clearance::room`] less `carry`):
+    /// a ray ending closer than that to the particle hits none of them.
+    pub room: Vec<f32>,
     pub list: Vec<u32>,
+    /// Per fixture, the slots of its search box in key order, each with its
+    /// [`crate::clearance::Clearance::room`].
+    pub candidates: Vec<Vec<(u32, f32)>>,
     /// Search window of each fixture, in fixture order.
     pub windows: Vec<KeyWindow>,
     /// Particles whose collision waits for the swept box of all particles (see
@@ -126,29 +148,59 @@ pub(crate) struct NearFixtures {
     pub deferred: std::sync::Mutex<Vec<u32>>,
 }
 
+/// The mask bit of fixture `f` in [`NearFixtures::mask`].
+fn fixture_bit(f: usize) -> u64 {
+    1 << f.min(63)
+}
+
 impl NearFixtures {
-    /// Flags the particles of every fixture's search box (`keys` sorted, one per slot).
-    pub fn mark(&mut self, keys: &[u64], bodies: &FluidBodies, inv_d: f32) {
-        self.flag.resize(keys.len(), false);
+    /// Marks the particles of every fixture's search box (`keys` sorted, one per slot, at
+    /// `pos`), for the first sub-step if `carried`.
+    pub fn mark(
+        &mut self,
+        keys: &[u64],
+        pos: &[Vec2],
+        bodies: &FluidBodies,
+        inv_d: f32,
+        carried: bool,
+    ) {
+        self.mask.resize(keys.len(), 0);
+        self.room.resize(keys.len(), 0.0);
         self.windows.clear();
-        let (flag, list) = (&mut self.flag, &mut self.list);
-        for fixture in bodies.fixtures() {
+        let nf = bodies.fixtures().len();
+        if self.candidates.len() < nf {
+            self.candidates.resize_with(nf, Vec::new);
+        }
+        let (mask, room, list) = (&mut self.mask, &mut self.room, &mut self.list);
+        for (f, fixture) in bodies.fixtures().iter().enumerate() {
             let aabb = fixture.aabb();
             self.windows
                 .push(KeyWindow::of_box(aabb.lower, aabb.upper, inv_d));
+            let (bit, clearance) = (fixture_bit(f), &fixture.clearance);
+            let candidates = &mut self.candidates[f];
+            candidates.clear();
             keys_in_box(keys, aabb.lower, aabb.upper, inv_d, |a| {
-                if !flag[a] {
-                    flag[a] = true;
+                let p = pos[a];
+                let clear = clearance.room(p);
+                candidates.push((a as u32, clear));
+                let carry = if carried { clearance.carry(p) } else { 0.0 };
+                // Never NaN (`max` drops it), so `min` below keeps every fixture's bound.
+                let r = (clear - carry).max(f32::NEG_INFINITY);
+                if mask[a] == 0 {
                     list.push(a as u32);
+                    room[a] = r;
+                } else {
+                    room[a] = room[a].min(r);
                 }
+                mask[a] |= bit;
             });
         }
     }
 
-    /// Back to no flags.
+    /// Back to no marks.
     pub fn clear(&mut self) {
         for &a in &self.list {
-            self.flag[a as usize] = false;
+            self.mask[a as usize] = 0;
         }
         self.list.clear();
     }
@@ -162,7 +214,8 @@ impl NearFixtures {
 /// start makes it hit: only then does the particle wait ([`NearFixtures::deferred`]) for
 /// [`collide_deferred`]. Either way each particle gets exactly `solve_collision`'s result.
 pub(crate) struct NearPass<'a> {
-    pub flag: &'a [bool],
+    pub mask: &'a [u64],
+    pub room: &'a [f32],
     pub windows: &'a [KeyWindow],
     pub fixtures: &'a [FluidFixture],
     pub bodies: &'a [FluidBody],
@@ -172,6 +225,14 @@ pub(crate) struct NearPass<'a> {
 }
 
 impl NearPass<'_> {
+    /// True when the particle in `slot` at `ap` moving at `v` is provably not hit by any of
+    /// its fixtures' rays ([`NearFixtures::room`]): [`NearPass::collide`] would change
+    /// nothing.
+    #[inline]
+    pub fn clear(&self, slot: usize, ap: Vec2, v: Vec2, k: &StepConsts) -> bool {
+        ray_end_reach(ap, v, k.dt) < self.room[slot]
+    }
+
     /// `SolveCollision` for the particle in `slot` at `ap` with velocity `v` and pending
     /// force `force`. Returns whether a force was added, or `None` (nothing changed) if the
     /// particle was deferred.
@@ -183,14 +244,10 @@ impl NearPass<'_> {
         force: &mut Vec2,
         k: &StepConsts,
     ) -> Option<bool> {
-        let key = self.keys[slot];
-        let p2 = ap + k.dt * *v;
-        let own = Aabb::new(ap.min(p2), ap.max(p2));
         let (mut nv, mut nf, mut any) = (*v, *force, false);
-        for (fixture, window) in self.fixtures.iter().zip(self.windows) {
-            if !window.contains(key) {
-                continue;
-            }
+        // One fixture's ray; false if the particle must wait.
+        let mut one = |f: usize| -> bool {
+            let fixture = &self.fixtures[f];
             // A particle provably clear of the fixture by more than its ray's reach is not hit
             // (`ray_step` would return `None`, which changes nothing below).
             let reach = fixture
@@ -199,16 +256,13 @@ impl NearPass<'_> {
             let body = &self.bodies[fixture.body as usize];
             if fixture.clearance.clear_of(ap, reach) {
                 debug_assert!(ray_step(fixture, body, k, self.first_iteration, ap, nv).is_none());
-                continue;
+                return true;
             }
             let hit = ray_step(fixture, body, k, self.first_iteration, ap, nv);
+            let p2 = ap + k.dt * *v;
+            let own = Aabb::new(ap.min(p2), ap.max(p2));
             if !fixture.fat_aabb().overlaps(&own) {
-                if hit.is_some() {
-                    let mut d = self.deferred.lock().unwrap_or_else(|e| e.into_inner());
-                    d.push(slot as u32);
-                    return None;
-                }
-                continue;
+                return hit.is_none();
             }
             if let Some((v, f)) = hit {
                 nv = v;
@@ -217,6 +271,30 @@ impl NearPass<'_> {
                     any = true;
                 }
             }
+            true
+        };
+        // The fixtures whose window holds the particle, in fixture order.
+        let mut bits = self.mask[slot];
+        let mut waits = false;
+        while bits != 0 && !waits {
+            let f = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if f < 63 {
+                waits = !one(f);
+            } else {
+                let key = self.keys[slot];
+                for g in 63..self.fixtures.len() {
+                    if self.windows[g].contains(key) && !one(g) {
+                        waits = true;
+                        break;
+                    }
+                }
+            }
+        }
+        if waits {
+            let mut d = self.deferred.lock().unwrap_or_else(|e| e.into_inner());
+            d.push(slot as u32);
+            return None;
         }
         (*v, *force) = (nv, nf);
         Some(any)

@@ -182,7 +182,8 @@ pub(crate) fn damping_pass(
     let any_force = std::sync::atomic::AtomicBool::new(false);
     let near = end.near;
     let pass = NearPass {
-        flag: &near.flag,
+        mask: &near.mask,
+        room: &near.room,
         windows: &near.windows,
         fixtures: end.fixtures,
         bodies,
@@ -196,15 +197,22 @@ pub(crate) fn damping_pass(
         let (ps, fs, order) = aux;
         let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(-f32::MAX));
         let (mut forced, mut deferred) = (false, false);
-        let flags = &pass.flag[first..first + vs.len()];
+        let flags = &pass.mask[first..first + vs.len()];
         let each = vs.iter_mut().zip(ps.iter_mut()).zip(fs.iter_mut());
-        for (i, ((((v, p), f), &near), o)) in each.zip(flags).zip(order.iter_mut()).enumerate() {
+        for (i, ((((v, p), f), &mask), o)) in each.zip(flags).zip(order.iter_mut()).enumerate() {
             limit_one(v, cv2);
             let p1 = *p;
             let p2 = p1 + dt * *v;
             lo = lo.min(p1.min(p2));
             hi = hi.max(p1.max(p2));
-            if !near {
+            if mask == 0 || pass.clear(first + i, p1, *v, k) {
+                debug_assert!(
+                    mask == 0 || {
+                        let (mut v2, mut f2) = (*v, *f);
+                        let moved = pass.collide(first + i, p1, &mut v2, &mut f2, k);
+                        moved == Some(false) && v2 == *v && f2 == *f
+                    }
+                );
                 *p = p2;
             } else if let Some(any) = pass.collide(first + i, p1, v, f, k) {
                 forced |= any;

@@ -49,9 +49,9 @@ impl ParticleSystem {
         let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
         let near = &mut self.near;
         let alongside = |keys: &[u64]| {
-            update_body_contacts(pos, keys, hint, bodies, k, out, lists, true);
+            near.mark(keys, pos, bodies, inv_d, first_iteration);
+            update_body_contacts(pos, keys, hint, bodies, k, out, lists, true, Some(near));
             fused::solve_gravity(vel, k);
-            near.mark(keys, bodies, inv_d);
         };
         let pressure_of = crate::stages::pressure_fn(k);
         let rows_done = |w: &[f32], h: &mut [f32]| {

@@ -32,7 +32,17 @@ impl ParticleSystem {
         // `UpdateBodyContacts`.
         let hint = self.bounds_hint.take();
         let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
-        update_body_contacts(pos, &self.grid.keys, hint, bodies, k, out, lists, false);
+        update_body_contacts(
+            pos,
+            &self.grid.keys,
+            hint,
+            bodies,
+            k,
+            out,
+            lists,
+            false,
+            None,
+        );
         self.lap(&mut clock, |t| &mut t.contacts);
         let (parts, grid, bcs) = (&mut self.parts, &self.grid, &self.body_contacts);
         stages::compute_weight(parts, grid, bcs);
