@@ -350,7 +350,11 @@ mod tests {
                 let p = point(&mut rng, &s, &b.transform, at);
                 let reach = c.ray_reach(p, v, dt, carried);
                 total += 1;
-                if !c.clear_of(p, reach) {
+                // Either form of the test (per fixture, `coupling::NearPass::collide`; per
+                // particle against the marked room, `NearPass::clear`).
+                let carry = if carried { c.carry(p) } else { 0.0 };
+                let marked = ray_end_reach(p, v, dt) < (c.room(p) - carry).max(f32::NEG_INFINITY);
+                if !(c.clear_of(p, reach) || marked) {
                     continue;
                 }
                 clear += 1;

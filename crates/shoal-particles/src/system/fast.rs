@@ -7,14 +7,16 @@
 //! |---|---|
 //! | 1. sort and renumber (`Grid::sort_fast`, `Particles::permute`) | `SolveZombie`, `UpdateContacts`' tags and sort; `SolveForce` (folded into the velocity copy) |
 //! | 2. weighted contact search (`Grid::find_contacts_weighted`), and alongside it: | `FindContacts`; `ComputeWeight`'s particle-contact sums; `SolvePressure`'s per-particle pressures |
-//! | 2'. body search, gravity, near-fixture marks (the `alongside` closure) | `UpdateBodyContacts`; `SolveGravity` |
+//! | 2'. near-fixture marks, body search over them, gravity (the `alongside` closure) | `UpdateBodyContacts`; `SolveGravity` |
 //! | 3. body weights (`fused::add_body_weights`) | `ComputeWeight`'s body-contact part (and those particles' pressures) |
 //! | 4. pressure (`fused::solve_pressure`) | `SolvePressure`'s impulses |
 //! | 5. damping pass (`fused::damping_pass`) | `SolveDamping`; `LimitVelocity`; `SolveCollision` and `x += dt·v` (for all but a rare few); the next pass 1's keys |
 //! | 6. deferred collisions (`coupling::collide_deferred`) | `SolveCollision` and `x += dt·v` of the few pass 5 could not decide |
 //!
 //! Pass 5 defers a particle only when its collision depends on the swept box of all
-//! particles, known once pass 5 ends (see `coupling::NearPass`).
+//! particles, known once pass 5 ends (see `coupling::NearPass`). Passes 2' and 5 skip Box2D's
+//! distance and ray cast wherever a conservative test proves a particle clear of a fixture
+//! (`clearance`): most of a fixture's search box is, and the results do not change.
 
 use super::{Clock, ParticleSystem};
 use crate::bodies::FluidBodies;
