@@ -138,6 +138,9 @@ pub struct OpenWater {
     center: IVec2,
     anchors: Vec<Anchor>,
     kept: Vec<Anchor>,
+    /// `hold`'s scratch: free particles to delete, and those in the sponge band.
+    doomed: Vec<u32>,
+    damped: Vec<u32>,
     released: u64,
     absorbed: u64,
 }
@@ -159,6 +162,8 @@ impl OpenWater {
             center: IVec2::ZERO,
             anchors: Vec::new(),
             kept: Vec::new(),
+            doomed: Vec::new(),
+            damped: Vec::new(),
             released: 0,
             absorbed: 0,
         })
@@ -272,20 +277,36 @@ impl OpenWater {
         let limit = edge + 0.5 * self.spacing;
         let sponge_from = edge - self.def.sponge_width;
         let relax = (self.def.sponge_rate * dt).min(1.0);
-        for slot in 0..self.fluid.len() {
-            if self.fluid.colors()[slot] == self.def.ring_color {
+        // One read-only pass finds what to delete and what to damp; the writes follow.
+        self.doomed.clear();
+        self.damped.clear();
+        let ring = self.def.ring_color;
+        for (slot, (&p, &color)) in self
+            .fluid
+            .positions()
+            .iter()
+            .zip(self.fluid.colors())
+            .enumerate()
+        {
+            if color == ring {
                 continue;
             }
-            let r = (self.fluid.positions()[slot] - c).abs().max_element();
+            let r = (p - c).abs().max_element();
             if r > limit {
-                let handle = self.fluid.handle(slot);
-                if self.fluid.destroy_particle(handle).is_ok() {
-                    self.absorbed += 1;
-                }
+                self.doomed.push(slot as u32);
             } else if relax > 0.0 && r > sponge_from {
-                let v = self.fluid.velocities()[slot];
-                self.fluid.velocities_mut()[slot] = v * (1.0 - relax);
+                self.damped.push(slot as u32);
             }
+        }
+        for &slot in &self.doomed {
+            let handle = self.fluid.handle(slot as usize);
+            if self.fluid.destroy_particle(handle).is_ok() {
+                self.absorbed += 1;
+            }
+        }
+        let v = self.fluid.velocities_mut();
+        for &slot in &self.damped {
+            v[slot as usize] *= 1.0 - relax;
         }
     }
 }
