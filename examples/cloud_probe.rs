@@ -97,6 +97,9 @@ struct Args {
     /// Mobile tank follow time constant, s (default: the def's).
     #[arg(long)]
     follow: Option<f32>,
+    /// Mobile tank move length, m (0: the paper's continuous follow; default: the def's).
+    #[arg(long)]
+    step: Option<f32>,
     /// Cloud exchanges per step (default: the def's).
     #[arg(long)]
     exchanges: Option<u32>,
@@ -295,6 +298,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             follow_time_constant: args
                 .follow
                 .unwrap_or(MobileTankDef::default().follow_time_constant),
+            step: args.step.unwrap_or(MobileTankDef::default().step),
             ..MobileTankDef::default()
         }),
         Env::Open => {

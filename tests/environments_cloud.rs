@@ -157,6 +157,7 @@ fn triangle_travels_forward_in_the_cloud() {
 #[test]
 fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
     let tank = MobileTank::new(MobileTankDef::default()).unwrap();
+    let step = tank.def.step;
     let mut s = sim(&triangle(0.5), Box::new(tank));
     let walls = s
         .world()
@@ -169,21 +170,26 @@ fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
     let start = s.pose().center;
     s.run(1500).unwrap();
     let d = s.pose().center - start;
-    // Measured 0.19 m in these 1.5 s; half of it is clear of the stroke's wobble.
-    assert!(d.x > 0.09, "forward displacement {d}");
+    // Measured 1.2 m in these 1.5 s (the continuous follow: 0.19 m); a quarter of it is far
+    // clear of the stroke's wobble and of the old tank's speed.
+    assert!(d.x > 0.3, "forward displacement {d}");
     let wall_now = s.world().body(walls).position();
-    // The walls lag the swimmer by about speed x follow time constant (0.13 m/s x 0.25 s);
-    // 0.15 m allows twice that plus the wobble; and they have moved most of the way.
+    // The walls lag the swimmer by the follow's lag (about speed x follow time constant,
+    // 0.8 m/s x 0.25 s) plus up to one step of dead band; 0.6 m allows that plus the wobble;
+    // and they have moved most of the way, in whole steps.
     let lag = (s.pose().center - wall_now).length();
+    assert!(lag < 0.6, "walls {wall_now} vs swimmer {}", s.pose().center);
+    let moved = wall_now - wall_start;
     assert!(
-        lag < 0.15,
-        "walls {wall_now} vs swimmer {}",
-        s.pose().center
-    );
-    assert!(
-        (wall_now - wall_start).x > 0.5 * (s.pose().center.x - wall_start.x),
+        moved.x > 0.5 * (s.pose().center.x - wall_start.x),
         "walls moved {} m",
-        (wall_now - wall_start).x
+        moved.x
+    );
+    let steps = moved.x / step;
+    assert!(
+        (steps - steps.round()).abs() < 1e-3,
+        "walls moved {} m, not whole steps of {step} m",
+        moved.x
     );
     let n = s.sample().particles;
     // Recycling moves particles, never adds or drops them; only strays through the walls
@@ -194,6 +200,56 @@ fn triangle_travels_forward_in_the_mobile_tank_which_follows() {
     );
     let t = s.world().body(walls).transform();
     assert!(t.p.is_finite());
+}
+
+/// Largest |mean water velocity| (m/s) of an idle triangle's mobile tank sampled every 25
+/// steps over 0.1-1.5 s.
+fn idle_slosh(env: Box<dyn Environment>) -> f32 {
+    let mut s = sim(&triangle(0.0), env);
+    s.run(100).unwrap();
+    let mut worst = 0.0f32;
+    for _ in 0..56 {
+        s.run(25).unwrap();
+        let f = s.environment().fluid().unwrap();
+        let mean = f.velocities().iter().copied().sum::<Vec2>() / f.len() as f32;
+        worst = worst.max(mean.length());
+    }
+    worst
+}
+
+/// With an idle swimmer the mobile tank's water stays as still as a static tank's. Sampled
+/// this way, a static 8.4 m tank (the mobile tank's size for the triangle) reaches 0.11 m/s of
+/// mean water velocity, the mobile tank 0.10, and the continuous follow (`step: 0`, the
+/// paper's option, whose recycling moves the row each wall holds on its face to the other,
+/// docs/accuracy.md §6) 0.81. Bounds: within 1.5 times the static tank's (its own start-up
+/// noise; the two differ only by the swimmer's wobble), and the continuous follow over 3 times
+/// it, so the check tells the two designs apart.
+#[test]
+fn idle_mobile_tank_water_stays_still() {
+    let mobile = MobileTank::new(MobileTankDef::default()).unwrap();
+    let stepped = idle_slosh(Box::new(mobile));
+    let fixed = idle_slosh(Box::new(
+        shoal_env::Tank::new(shoal_env::TankDef {
+            side: 8.4,
+            ..shoal_env::TankDef::default()
+        })
+        .unwrap(),
+    ));
+    assert!(
+        stepped < 1.5 * fixed,
+        "mean water velocity reached {stepped} m/s (static tank: {fixed})"
+    );
+    let continuous = idle_slosh(Box::new(
+        MobileTank::new(MobileTankDef {
+            step: 0.0,
+            ..MobileTankDef::default()
+        })
+        .unwrap(),
+    ));
+    assert!(
+        continuous > 3.0 * fixed,
+        "the continuous follow's slosh: {continuous} m/s (static tank: {fixed})"
+    );
 }
 
 fn field_of(e: EnvError) -> &'static str {
@@ -285,6 +341,20 @@ fn invalid_definitions_name_the_field() {
             ..base()
         }),
         "MobileTankDef.wall_thickness"
+    );
+    assert_eq!(
+        tank(MobileTankDef {
+            step: -0.1,
+            ..base()
+        }),
+        "MobileTankDef.step"
+    );
+    assert_eq!(
+        tank(MobileTankDef {
+            step: 1.0,
+            ..base()
+        }),
+        "MobileTankDef.step"
     );
 }
 
@@ -430,7 +500,7 @@ fn jet_swims_straight_and_turns_both_ways_in_the_mobile_tank() {
     assert!(w.abs() < 0.3, "straight run turns at {w} rad/s");
     let (_, left) = jet_in_mobile_tank(JetStroke::RightOnly);
     let (_, right) = jet_in_mobile_tank(JetStroke::LeftOnly);
-    // Measured 2.6 and -3.0 rad/s; 1 rad/s is over three times the straight run's bound.
+    // Measured 1.4 rad/s for the right chamber (the continuous follow: 2.6 and -3.0); 1 rad/s is over three times the straight run's bound.
     assert!(
         left > 1.0,
         "right chamber turns at {left} rad/s (left is positive)"

@@ -32,6 +32,7 @@ use crate::water::WaterDef;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 use shoal_particles::{ParticleGroupDef, ParticleSystem};
+use shoal_rigid::settings::LINEAR_SLOP;
 use shoal_rigid::{BodyHandle, PolygonShape, Shape, World};
 
 /// The mobile tank's parameters; defaults follow the paper's tank.
@@ -59,6 +60,13 @@ pub struct MobileTankDef {
     /// trailing wall's new place leaves outside the interior are wrapped before the step, so
     /// even a move beyond liquidfun's 5 mm slop jumps no wall over a particle.
     pub max_step_displacement: f32,
+    /// Length of the tank's moves, m; 0 moves it every step (the paper's continuous follow).
+    /// With a step the walls stand still until the follow point is a whole step away along
+    /// an axis, then jump by one step, and the water row the trailing wall holds on its face is
+    /// recycled onto the leading face (module docs). 0.12 m is the spacing of the rows the
+    /// water forms against a static wall (the first row held within liquidfun's 5 mm slop, the
+    /// next 0.12 m in).
+    pub step: f32,
     /// Particles farther than this outside the interior, m (that is, deep in or beyond a
     /// wall), are deleted as strays.
     pub stray_margin: f32,
@@ -75,6 +83,7 @@ impl Default for MobileTankDef {
             groups: 2,
             follow_time_constant: 0.25,
             max_step_displacement: 0.05,
+            step: 0.12,
             stray_margin: 0.5,
             water: WaterDef::default(),
         }
@@ -113,6 +122,13 @@ impl MobileTankDef {
                 "must be below wall_thickness",
             ));
         }
+        if !(self.step.is_finite() && self.step >= 0.0 && self.step < self.wall_thickness) {
+            return Err(invalid(
+                "MobileTankDef.step",
+                self.step,
+                "must be finite, >= 0 and below wall_thickness",
+            ));
+        }
         positive("MobileTankDef.stray_margin", self.stray_margin)?;
         self.water.validate()?;
         Ok(())
@@ -127,6 +143,9 @@ pub struct MobileTank {
     walls: Option<BodyHandle>,
     side: f32,
     center: Vec2,
+    follow: Vec2,
+    owed: f32,
+    order: Vec<(f32, u32)>,
     recycled: u64,
     strays_deleted: u64,
     particles_at_setup: usize,
@@ -143,6 +162,9 @@ impl MobileTank {
             walls: None,
             side: 0.0,
             center: Vec2::ZERO,
+            follow: Vec2::ZERO,
+            owed: 0.0,
+            order: Vec::new(),
             recycled: 0,
             strays_deleted: 0,
             particles_at_setup: 0,
@@ -214,6 +236,83 @@ impl MobileTank {
     }
 }
 
+impl MobileTank {
+    /// After a jump of the tank by `step` along `axis` in the direction `sign` (±1): as much
+    /// water as the still water beyond the leading face brings in over one step (the tank's
+    /// mean density × step × side, fractions carried to the next jump) leaves through the
+    /// trailing face and enters at the leading one. The particles nearest the trailing wall go
+    /// (the row it held on its face and whatever the jump put inside it first), each to the
+    /// distance from the leading face that it had from the trailing one, so the row a static
+    /// face holds forms on the leading face and none is doubled. Particles the jump leaves just
+    /// beyond the trailing face are put back on it, as liquidfun's collision holds a row on a
+    /// static face. Velocities and the collision's parked forces go with the particles: the
+    /// recycling moves no momentum.
+    fn recycle_row(&mut self, axis: usize, sign: f32) -> EnvResult<()> {
+        let h = 0.5 * self.side;
+        let step = self.def.step;
+        let stray = h + self.def.stray_margin;
+        let n = self.fluid.len();
+        self.owed += self.fluid.live_count() as f32 * step / self.side;
+        let k = (self.owed.floor() as usize).min(n);
+        self.owed -= k as f32;
+        // The k particles nearest the trailing wall: keys are the distance from the trailing
+        // face before the jump (zombies sort last).
+        self.order.clear();
+        for slot in 0..n {
+            let u = self.fluid.positions()[slot] - self.center;
+            let e = sign * u[axis] + h + step;
+            self.order.push((e, slot as u32));
+        }
+        if k > 0 && k < n {
+            self.order
+                .select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+        }
+        // Mark the chosen ones by a key below any distance.
+        for i in 0..k {
+            self.order[i].0 = f32::NEG_INFINITY;
+        }
+        self.order.sort_unstable_by_key(|&(_, slot)| slot);
+        for slot in 0..n {
+            let chosen = self.order[slot].0 == f32::NEG_INFINITY;
+            let p = self.fluid.positions()[slot];
+            let u = p - self.center;
+            let handle = self.fluid.handle(slot);
+            let depth = -h - sign * u[axis];
+            if u.x.abs() > stray || u.y.abs() > stray {
+                if self.fluid.destroy_particle(handle).is_ok() {
+                    self.strays_deleted += 1;
+                }
+                continue;
+            }
+            if !chosen && depth <= 0.0 {
+                continue;
+            }
+            let mut w = u;
+            w[axis] = if chosen {
+                sign * (h - (step - depth).max(LINEAR_SLOP))
+            } else {
+                sign * (-h + LINEAR_SLOP)
+            };
+            let (v, f, color) = (
+                self.fluid.velocities()[slot],
+                self.fluid.forces()[slot],
+                self.fluid.colors()[slot],
+            );
+            // A zombie's handle is stale: skip it rather than resurrect it.
+            if self.fluid.destroy_particle(handle).is_ok() {
+                let created = self.fluid.create_particle(self.center + w, v, color)?;
+                if let Some(s) = self.fluid.index_of(created) {
+                    self.fluid.add_force_at(s, f);
+                }
+                if chosen {
+                    self.recycled += 1;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Environment for MobileTank {
     fn name(&self) -> &'static str {
         "mobile_tank"
@@ -235,6 +334,7 @@ impl Environment for MobileTank {
             "MobileTankDef.side",
         )?;
         self.center = swimmer.pose(world).center;
+        self.follow = self.center;
         self.walls = Some(build_walls(
             world,
             self.center,
@@ -254,6 +354,21 @@ impl Environment for MobileTank {
     fn prepare_step(&mut self, world: &mut World, swimmer: &Swimmer, dt: f32) -> EnvResult<()> {
         let target = swimmer.pose(world).center;
         let a = (dt / self.def.follow_time_constant).min(1.0);
+        if self.def.step > 0.0 {
+            self.follow += a * (target - self.follow);
+            for axis in 0..2 {
+                let off = self.follow[axis] - self.center[axis];
+                if off.abs() >= self.def.step {
+                    let sign = off.signum();
+                    self.center[axis] += sign * self.def.step;
+                    if let Some(walls) = self.walls {
+                        world.set_transform(walls, self.center, 0.0)?;
+                    }
+                    self.recycle_row(axis, sign)?;
+                }
+            }
+            return Ok(());
+        }
         let delta = (a * (target - self.center)).clamp_length_max(self.def.max_step_displacement);
         if delta == Vec2::ZERO {
             return Ok(());
