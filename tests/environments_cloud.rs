@@ -494,13 +494,14 @@ fn jet_in_mobile_tank(stroke: shoal_swimmers::jet::JetStroke) -> (f32, f32) {
 fn jet_swims_straight_and_turns_both_ways_in_the_mobile_tank() {
     use shoal_swimmers::jet::JetStroke;
     let (v, w) = jet_in_mobile_tank(JetStroke::Both);
-    // Measured over these 2 s: 2.3 m/s (the 20 m tank: 2.6) at -0.04 rad/s. Straight: less
-    // than 0.3 rad/s, a tenth of a one-chamber turn; travelling: over 1 m/s.
+    // Measured over these 2 s: 4.4 m/s at -0.01 rad/s (the continuous follow: 2.3 m/s; over
+    // 0.7-3.7 s the 20 m tank gives 2.6, the 40 m tank 4.9). Straight: less than 0.3 rad/s, a tenth of a one-chamber turn; travelling: over 1 m/s.
     assert!(v > 1.0, "straight speed {v} m/s");
     assert!(w.abs() < 0.3, "straight run turns at {w} rad/s");
     let (_, left) = jet_in_mobile_tank(JetStroke::RightOnly);
     let (_, right) = jet_in_mobile_tank(JetStroke::LeftOnly);
-    // Measured 1.4 rad/s for the right chamber (the continuous follow: 2.6 and -3.0); 1 rad/s is over three times the straight run's bound.
+    // Measured 1.4 rad/s for the right chamber (the continuous follow: 2.6 and -3.0); 1 rad/s
+    // is over three times the straight run's bound.
     assert!(
         left > 1.0,
         "right chamber turns at {left} rad/s (left is positive)"

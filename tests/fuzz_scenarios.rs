@@ -139,6 +139,7 @@ fn scenario(k: &Knobs) -> Scenario {
             d.wall_thickness = f(d.wall_thickness);
             d.follow_time_constant = f(d.follow_time_constant);
             d.max_step_displacement = f(d.max_step_displacement);
+            d.step = f(d.step);
             d.stray_margin = f(d.stray_margin);
             d.water = water(&mut f);
             d.groups = c(d.groups);

@@ -13,13 +13,33 @@
 //!   no wall velocity, the walls are a frame and not a piston.
 //!
 //! The tank's walls are not physical objects moving through the water; they stand for the
-//! still water beyond them. So we teleport, and make the teleport safe by recycling first:
-//! every particle the trailing wall's new position leaves outside the interior is moved by one
-//! tank side into the strip the leading wall has just vacated (a periodic wrap in the tank's
-//! frame, exact for any displacement below the wall thickness). Typical steps move the tank by
-//! well under liquidfun's 5 mm linear slop (1 m/s × 1 ms = 1 mm), so particles resting on the
-//! trailing face stay inside it and are pushed by pressure and body contacts, as at a static
-//! wall; those a longer move overruns are wrapped, never jumped.
+//! still water beyond them. So we teleport, and recycle: water the trailing wall leaves behind
+//! re-enters at the leading wall.
+//!
+//! What is recycled must be the water that still water would bring in, and this is where the
+//! wall's structure matters. liquidfun's collision holds a row of particles on every static
+//! face, within its 5 mm slop (the next rows stand 0.12, 0.21, 0.33 m in), so the first 5 mm
+//! hold about twenty times the bulk's density. A periodic wrap of whatever a small move leaves
+//! beyond the trailing face (the paper's continuous follow, `step: 0`: the tank moves every
+//! step by a first-order follow of the swimmer) therefore takes particles from that row only
+//! and adds them to the leading face's row: over 5 mm of travel a whole row (0.12 m of water)
+//! changes face. The leading face ends up over-dense, the trailing one bare, and the pressure
+//! difference drives the water backwards: an idle swimmer's tank wobbling by 0.01–0.1 mm a
+//! step sloshes at ±1.2 m/s, and under the synchronous gait the water streams back at −1 m/s
+//! (docs/accuracy.md §6).
+//!
+//! So by default (`step` 0.12 m) the walls move in whole steps. They stand still, exactly a
+//! static tank, until the follow point is a step away along an axis; then they jump one step,
+//! and the water that the still water beyond the leading face brings in over a step (the
+//! tank's mean density × step × side, fractions carried to the next jump) leaves through the
+//! trailing face and enters at the leading one. What leaves is what lies nearest the trailing
+//! wall (its row and whatever the jump put inside it), and each particle enters at the
+//! distance from the leading face that it had from the trailing one: the row the trailing face
+//! held becomes the leading face's row, the leading face's old row becomes the second, and the
+//! count that crosses does not depend on how the water is layered. Velocities and parked
+//! collision forces travel with the particles, so recycling moves no momentum. The swimmer's
+//! speeds do not depend on the step chosen (0.06, 0.12 and 0.24 m give 1.02, 1.01 and 1.11 m/s
+//! for the synchronous gait), where a purely geometric rule's did (0.70–1.86 m/s).
 
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
@@ -55,17 +75,16 @@ pub struct MobileTankDef {
     /// flow it builds up against the fixed walls, which a moving tank does not keep
     /// (docs/reproduction.md, Fig. 13).
     pub follow_time_constant: f32,
-    /// Largest distance the tank moves in one step, m (50 mm: 50 m/s, far above any swimmer's
-    /// speed). The wrap is exact for any move shorter than the wall thickness: particles the
+    /// With `step` 0 (the continuous follow): largest distance the tank moves in one step, m
+    /// (50 mm: 50 m/s, far above any swimmer's speed). The wrap is exact for any move shorter than the wall thickness: particles the
     /// trailing wall's new place leaves outside the interior are wrapped before the step, so
     /// even a move beyond liquidfun's 5 mm slop jumps no wall over a particle.
     pub max_step_displacement: f32,
-    /// Length of the tank's moves, m; 0 moves it every step (the paper's continuous follow).
-    /// With a step the walls stand still until the follow point is a whole step away along
-    /// an axis, then jump by one step, and the water row the trailing wall holds on its face is
-    /// recycled onto the leading face (module docs). 0.12 m is the spacing of the rows the
-    /// water forms against a static wall (the first row held within liquidfun's 5 mm slop, the
-    /// next 0.12 m in).
+    /// Length of the tank's moves, m; 0 moves it every step (the paper's continuous follow,
+    /// whose recycling sloshes the water: module docs). With a step the walls stand still
+    /// until the follow point is a whole step away along an axis, then jump by one step and
+    /// recycle a step's worth of water from the trailing face to the leading one. 0.12 m is the
+    /// spacing of the rows the water forms against a static wall.
     pub step: f32,
     /// Particles farther than this outside the interior, m (that is, deep in or beyond a
     /// wall), are deleted as strays.
