@@ -275,7 +275,8 @@ impl MobileTank {
         let k = (self.owed.floor() as usize).min(n);
         self.owed -= k as f32;
         // The k particles nearest the trailing wall: keys are the distance from the trailing
-        // face before the jump (zombies sort last).
+        // face before the jump. (Zombies exist only after a jump along the other axis in the
+        // same step; one chosen is skipped below.)
         self.order.clear();
         for slot in 0..n {
             let u = self.fluid.positions()[slot] - self.center;
