@@ -13,13 +13,33 @@
 //!   no wall velocity, the walls are a frame and not a piston.
 //!
 //! The tank's walls are not physical objects moving through the water; they stand for the
-//! still water beyond them. So we teleport, and make the teleport safe by recycling first:
-//! every particle the trailing wall's new position leaves outside the interior is moved by one
-//! tank side into the strip the leading wall has just vacated (a periodic wrap in the tank's
-//! frame, exact for any displacement below the wall thickness). Typical steps move the tank by
-//! well under liquidfun's 5 mm linear slop (1 m/s × 1 ms = 1 mm), so particles resting on the
-//! trailing face stay inside it and are pushed by pressure and body contacts, as at a static
-//! wall; those a longer move overruns are wrapped, never jumped.
+//! still water beyond them. So we teleport, and recycle: water the trailing wall leaves behind
+//! re-enters at the leading wall.
+//!
+//! What is recycled must be the water that still water would bring in, and this is where the
+//! wall's structure matters. liquidfun's collision holds a row of particles on every static
+//! face, within its 5 mm slop (the next rows stand 0.12, 0.21, 0.33 m in), so the first 5 mm
+//! hold about twenty times the bulk's density. A periodic wrap of whatever a small move leaves
+//! beyond the trailing face (the paper's continuous follow, `step: 0`: the tank moves every
+//! step by a first-order follow of the swimmer) therefore takes particles from that row only
+//! and adds them to the leading face's row: over 5 mm of travel a whole row (0.12 m of water)
+//! changes face. The leading face ends up over-dense, the trailing one bare, and the pressure
+//! difference drives the water backwards: an idle swimmer's tank wobbling by 0.01–0.1 mm a
+//! step sloshes at ±1.2 m/s, and under the synchronous gait the water streams back at −1 m/s
+//! (docs/accuracy.md §6).
+//!
+//! So by default (`step` 0.12 m) the walls move in whole steps. They stand still, exactly a
+//! static tank, until the follow point is a step away along an axis; then they jump one step,
+//! and the water that the still water beyond the leading face brings in over a step (the
+//! tank's mean density × step × side, fractions carried to the next jump) leaves through the
+//! trailing face and enters at the leading one. What leaves is what lies nearest the trailing
+//! wall (its row and whatever the jump put inside it), and each particle enters at the
+//! distance from the leading face that it had from the trailing one: the row the trailing face
+//! held becomes the leading face's row, the leading face's old row becomes the second, and the
+//! count that crosses does not depend on how the water is layered. Velocities and parked
+//! collision forces travel with the particles, so recycling moves no momentum. The swimmer's
+//! speeds do not depend on the step chosen (0.06, 0.12 and 0.24 m give 1.02, 1.01 and 1.11 m/s
+//! for the synchronous gait), where a purely geometric rule's did (0.70–1.86 m/s).
 
 use crate::cloud::side_around_swimmer;
 use crate::environment::Environment;
@@ -32,6 +52,7 @@ use crate::water::WaterDef;
 use glam::Vec2;
 use serde::{Deserialize, Serialize};
 use shoal_particles::{ParticleGroupDef, ParticleSystem};
+use shoal_rigid::settings::LINEAR_SLOP;
 use shoal_rigid::{BodyHandle, PolygonShape, Shape, World};
 
 /// The mobile tank's parameters; defaults follow the paper's tank.
@@ -54,11 +75,17 @@ pub struct MobileTankDef {
     /// flow it builds up against the fixed walls, which a moving tank does not keep
     /// (docs/reproduction.md, Fig. 13).
     pub follow_time_constant: f32,
-    /// Largest distance the tank moves in one step, m (50 mm: 50 m/s, far above any swimmer's
-    /// speed). The wrap is exact for any move shorter than the wall thickness: particles the
+    /// With `step` 0 (the continuous follow): largest distance the tank moves in one step, m
+    /// (50 mm: 50 m/s, far above any swimmer's speed). The wrap is exact for any move shorter than the wall thickness: particles the
     /// trailing wall's new place leaves outside the interior are wrapped before the step, so
     /// even a move beyond liquidfun's 5 mm slop jumps no wall over a particle.
     pub max_step_displacement: f32,
+    /// Length of the tank's moves, m; 0 moves it every step (the paper's continuous follow,
+    /// whose recycling sloshes the water: module docs). With a step the walls stand still
+    /// until the follow point is a whole step away along an axis, then jump by one step and
+    /// recycle a step's worth of water from the trailing face to the leading one. 0.12 m is the
+    /// spacing of the rows the water forms against a static wall.
+    pub step: f32,
     /// Particles farther than this outside the interior, m (that is, deep in or beyond a
     /// wall), are deleted as strays.
     pub stray_margin: f32,
@@ -75,6 +102,7 @@ impl Default for MobileTankDef {
             groups: 2,
             follow_time_constant: 0.25,
             max_step_displacement: 0.05,
+            step: 0.12,
             stray_margin: 0.5,
             water: WaterDef::default(),
         }
@@ -113,6 +141,13 @@ impl MobileTankDef {
                 "must be below wall_thickness",
             ));
         }
+        if !(self.step.is_finite() && self.step >= 0.0 && self.step < self.wall_thickness) {
+            return Err(invalid(
+                "MobileTankDef.step",
+                self.step,
+                "must be finite, >= 0 and below wall_thickness",
+            ));
+        }
         positive("MobileTankDef.stray_margin", self.stray_margin)?;
         self.water.validate()?;
         Ok(())
@@ -127,6 +162,9 @@ pub struct MobileTank {
     walls: Option<BodyHandle>,
     side: f32,
     center: Vec2,
+    follow: Vec2,
+    owed: f32,
+    order: Vec<(f32, u32)>,
     recycled: u64,
     strays_deleted: u64,
     particles_at_setup: usize,
@@ -143,6 +181,9 @@ impl MobileTank {
             walls: None,
             side: 0.0,
             center: Vec2::ZERO,
+            follow: Vec2::ZERO,
+            owed: 0.0,
+            order: Vec::new(),
             recycled: 0,
             strays_deleted: 0,
             particles_at_setup: 0,
@@ -214,6 +255,84 @@ impl MobileTank {
     }
 }
 
+impl MobileTank {
+    /// After a jump of the tank by `step` along `axis` in the direction `sign` (±1): as much
+    /// water as the still water beyond the leading face brings in over one step (the tank's
+    /// mean density × step × side, fractions carried to the next jump) leaves through the
+    /// trailing face and enters at the leading one. The particles nearest the trailing wall go
+    /// (the row it held on its face and whatever the jump put inside it first), each to the
+    /// distance from the leading face that it had from the trailing one, so the row a static
+    /// face holds forms on the leading face and none is doubled. Particles the jump leaves just
+    /// beyond the trailing face are put back on it, as liquidfun's collision holds a row on a
+    /// static face. Velocities and the collision's parked forces go with the particles: the
+    /// recycling moves no momentum.
+    fn recycle_row(&mut self, axis: usize, sign: f32) -> EnvResult<()> {
+        let h = 0.5 * self.side;
+        let step = self.def.step;
+        let stray = h + self.def.stray_margin;
+        let n = self.fluid.len();
+        self.owed += self.fluid.live_count() as f32 * step / self.side;
+        let k = (self.owed.floor() as usize).min(n);
+        self.owed -= k as f32;
+        // The k particles nearest the trailing wall: keys are the distance from the trailing
+        // face before the jump. (Zombies exist only after a jump along the other axis in the
+        // same step; one chosen is skipped below.)
+        self.order.clear();
+        for slot in 0..n {
+            let u = self.fluid.positions()[slot] - self.center;
+            let e = sign * u[axis] + h + step;
+            self.order.push((e, slot as u32));
+        }
+        if k > 0 && k < n {
+            self.order
+                .select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+        }
+        // Mark the chosen ones by a key below any distance.
+        for i in 0..k {
+            self.order[i].0 = f32::NEG_INFINITY;
+        }
+        self.order.sort_unstable_by_key(|&(_, slot)| slot);
+        for slot in 0..n {
+            let chosen = self.order[slot].0 == f32::NEG_INFINITY;
+            let p = self.fluid.positions()[slot];
+            let u = p - self.center;
+            let handle = self.fluid.handle(slot);
+            let depth = -h - sign * u[axis];
+            if u.x.abs() > stray || u.y.abs() > stray {
+                if self.fluid.destroy_particle(handle).is_ok() {
+                    self.strays_deleted += 1;
+                }
+                continue;
+            }
+            if !chosen && depth <= 0.0 {
+                continue;
+            }
+            let mut w = u;
+            w[axis] = if chosen {
+                sign * (h - (step - depth).max(LINEAR_SLOP))
+            } else {
+                sign * (-h + LINEAR_SLOP)
+            };
+            let (v, f, color) = (
+                self.fluid.velocities()[slot],
+                self.fluid.forces()[slot],
+                self.fluid.colors()[slot],
+            );
+            // A zombie's handle is stale: skip it rather than resurrect it.
+            if self.fluid.destroy_particle(handle).is_ok() {
+                let created = self.fluid.create_particle(self.center + w, v, color)?;
+                if let Some(s) = self.fluid.index_of(created) {
+                    self.fluid.add_force_at(s, f);
+                }
+                if chosen {
+                    self.recycled += 1;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Environment for MobileTank {
     fn name(&self) -> &'static str {
         "mobile_tank"
@@ -235,6 +354,7 @@ impl Environment for MobileTank {
             "MobileTankDef.side",
         )?;
         self.center = swimmer.pose(world).center;
+        self.follow = self.center;
         self.walls = Some(build_walls(
             world,
             self.center,
@@ -254,6 +374,21 @@ impl Environment for MobileTank {
     fn prepare_step(&mut self, world: &mut World, swimmer: &Swimmer, dt: f32) -> EnvResult<()> {
         let target = swimmer.pose(world).center;
         let a = (dt / self.def.follow_time_constant).min(1.0);
+        if self.def.step > 0.0 {
+            self.follow += a * (target - self.follow);
+            for axis in 0..2 {
+                let off = self.follow[axis] - self.center[axis];
+                if off.abs() >= self.def.step {
+                    let sign = off.signum();
+                    self.center[axis] += sign * self.def.step;
+                    if let Some(walls) = self.walls {
+                        world.set_transform(walls, self.center, 0.0)?;
+                    }
+                    self.recycle_row(axis, sign)?;
+                }
+            }
+            return Ok(());
+        }
         let delta = (a * (target - self.center)).clamp_length_max(self.def.max_step_displacement);
         if delta == Vec2::ZERO {
             return Ok(());
