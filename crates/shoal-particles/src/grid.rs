@@ -106,9 +106,11 @@ impl Grid {
     /// (liquidfun keeps proxies in their last sorted order too, but its `std::sort` is
     /// unstable, so tie order can differ from it). When the last damping pass left the keys
     /// (`order_ready`), only the pairs out of place across its ranges move.
-    pub fn sort_fast(&mut self, pos: &[Vec2], zombie: &[bool], inv_d: f32) {
+    /// `any_zombie` says whether some particle is marked (the storage counts them: a scan of
+    /// the marks would be a serial pass over every particle).
+    pub fn sort_fast(&mut self, pos: &[Vec2], zombie: &[bool], any_zombie: bool, inv_d: f32) {
+        debug_assert_eq!(any_zombie, zombie.iter().any(|&z| z));
         let ready = std::mem::take(&mut self.order_ready);
-        let any_zombie = zombie.iter().any(|&z| z);
         if ready && self.order.len() <= pos.len() {
             self.sort_ready(pos, zombie, inv_d, any_zombie);
             return;

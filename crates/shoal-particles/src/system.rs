@@ -492,7 +492,8 @@ mod tests {
         };
         let mut fresh: Vec<_> = s.parts.pos.iter().enumerate().map(key).collect();
         fresh.sort_unstable();
-        s.grid.sort_fast(&s.parts.pos, &s.parts.zombie, inv_d);
+        let any = s.parts.zombie_count > 0;
+        s.grid.sort_fast(&s.parts.pos, &s.parts.zombie, any, inv_d);
         assert_eq!(s.grid.order, fresh);
         // Again after destroying some particles and creating others (one of them destroyed
         // too): the left keys lose the destroyed ones and take the new ones in.
@@ -516,7 +517,8 @@ mod tests {
             .map(key)
             .collect();
         fresh.sort_unstable();
-        s.grid.sort_fast(&s.parts.pos, &s.parts.zombie, inv_d);
+        let any = s.parts.zombie_count > 0;
+        s.grid.sort_fast(&s.parts.pos, &s.parts.zombie, any, inv_d);
         assert_eq!(s.grid.order, fresh);
     }
 

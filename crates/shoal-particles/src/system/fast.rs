@@ -115,7 +115,8 @@ impl ParticleSystem {
     /// `Particles::permute`).
     pub(super) fn sort_fast(&mut self, inv_diameter: f32, fold_force: Option<f32>) {
         let g = &mut self.grid;
-        g.sort_fast(&self.parts.pos, &self.parts.zombie, inv_diameter);
+        let any_zombie = self.parts.zombie_count > 0;
+        g.sort_fast(&self.parts.pos, &self.parts.zombie, any_zombie, inv_diameter);
         self.parts.permute(&g.order, &mut g.keys, true, fold_force);
         g.build_strips();
     }
