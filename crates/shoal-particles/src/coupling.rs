@@ -149,7 +149,7 @@ pub(crate) struct NearFixtures {
 }
 
 /// The mask bit of fixture `f` in [`NearFixtures::mask`].
-fn fixture_bit(f: usize) -> u64 {
+pub(crate) fn fixture_bit(f: usize) -> u64 {
     1 << f.min(63)
 }
 

@@ -4,11 +4,12 @@
 //! count.
 
 use crate::bodies::{FluidBody, FluidFixture};
+use crate::body_split::{self, ByFixture};
 use crate::config::StepConsts;
 use crate::contact::Contact;
 use crate::coupling::{BodyContact, NearFixtures, NearPass};
 use crate::grid::{key_of_scaled, nearly_sorted_insertion, Grid};
-use crate::stages::{body_damping, body_pressure, limit_one, pressure_fn, run_list};
+use crate::stages::{limit_one, pressure_fn, run_list};
 use crate::storage::Particles;
 use crate::strips::{for_parity, Aux, Cut};
 use glam::Vec2;
@@ -42,14 +43,17 @@ pub(crate) fn solve_gravity(vel: &mut [Vec2], k: &StepConsts) {
 /// fixed `strips::CHUNK`-row jobs (see `for_chunks`): impulses into the next job's first row
 /// go to a carry added afterwards, which fixes every velocity's summation order whatever the
 /// thread count.
+///
+/// The body contacts go first (liquidfun's order): the dynamic bodies' side here, each
+/// particle's side in its job, before its pairs (`body_split`).
 pub(crate) fn solve_pressure(
     parts: &mut Particles,
     grid: &Grid,
-    bcs: &[BodyContact],
+    by: ByFixture<'_>,
     bodies: &mut [FluidBody],
     k: &StepConsts,
 ) {
-    body_pressure(parts, bcs, bodies, k);
+    body_split::pressure_bodies(parts, by, bodies, k);
     let vpp = k.velocity_per_pressure;
     let h = &parts.pressure[..];
     let bounds = &grid.strip_bounds;
@@ -59,6 +63,7 @@ pub(crate) fn solve_pressure(
     carry.resize(h.len(), Vec2::ZERO);
     let job = |piece: crate::strips::ChunkPiece<'_, Vec2, (), ()>| {
         let (v, carry, off) = (piece.data, piece.carry, piece.offset);
+        body_split::pressure_in_job(by, h, off, v, k);
         let end = off + v.len();
         let last = piece.lists.len() - 1;
         for j in 0..piece.lists.len() {
@@ -158,12 +163,19 @@ pub(crate) struct EndOfStep<'a> {
 pub(crate) fn damping_pass(
     parts: &mut Particles,
     grid: &Grid,
-    bcs: &[BodyContact],
+    by: ByFixture<'_>,
     bodies: &mut [FluidBody],
     k: &StepConsts,
     end: EndOfStep<'_>,
 ) -> Aabb {
-    body_damping(parts, bcs, bodies, k);
+    // Body contacts first: the serial part, then each even-phase job's own (`body_split`).
+    let dynamic = body_split::dynamic_bits(end.fixtures, bodies);
+    let mask = &end.near.mask[..];
+    body_split::damping_serial(parts, by, bodies, mask, dynamic, k);
+    let bodies = &*bodies;
+    let body_start = |offset: usize, vel: &mut [Vec2], pos: &[Vec2]| {
+        body_split::damping_in_job(by, bodies, mask, dynamic, offset, vel, pos, k);
+    };
     let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     let cv2 = k.critical_velocity_sq;
     let damp =
@@ -234,7 +246,7 @@ pub(crate) fn damping_pass(
     };
     let (vel, pos, force) = (&mut parts.vel, &mut parts.pos, &mut parts.force);
     let aux = (&mut pos[..], &mut force[..], &mut end.order[..]);
-    parity_pass_then(grid, vel, aux, end.cut, run, finish);
+    parity_pass_then(grid, vel, aux, end.cut, body_start, run, finish);
     if any_force.into_inner() {
         parts.has_force = true;
     }
@@ -248,12 +260,15 @@ pub(crate) fn damping_pass(
 /// parity phases cut by `cut`, then `finish(first_slot, data, aux)` runs on every particle
 /// once no contact touches it any more, while its rows are still in cache (`aux` holds more
 /// per-particle arrays as long as `data`, cut like it). `finish` must treat particles
-/// independently; it is called on the slots of each odd-strip job.
-fn parity_pass_then<T, A, B, C, R, G>(
+/// independently; it is called on the slots of each odd-strip job. `start(first_slot, data,
+/// a)` runs first on the slots of each even-strip job (which together hold every slot once),
+/// before any contact touches them.
+fn parity_pass_then<T, A, B, C, S, R, G>(
     grid: &Grid,
     data: &mut [T],
     (a, b, c): Aux<'_, A, B, C>,
     cut: Cut,
+    start: S,
     run: R,
     finish: G,
 ) where
@@ -261,6 +276,7 @@ fn parity_pass_then<T, A, B, C, R, G>(
     A: Send,
     B: Send,
     C: Send,
+    S: Fn(usize, &mut [T], &[A]) + Sync,
     R: Fn([&[Contact]; crate::strips::MAX_STREAMS], usize, &mut [T]) + Sync,
     G: Fn(usize, &mut [T], Aux<'_, A, B, C>) + Sync,
 {
@@ -278,7 +294,10 @@ fn parity_pass_then<T, A, B, C, R, G>(
         run(std::array::from_fn(list), offset, piece);
     };
     let bounds = &grid.strip_bounds;
-    let even = |se, offset: usize, piece: &mut [T], _: Aux<'_, A, B, C>| job(se, offset, piece);
+    let even = |se, offset: usize, piece: &mut [T], aux: Aux<'_, A, B, C>| {
+        start(offset, piece, aux.0);
+        job(se, offset, piece)
+    };
     for_parity(data, (&mut *a, &mut *b, &mut *c), bounds, (0, cut), &even);
     // A job of odd rows `s, s + 2, ..` holds rows `s .. e`: the even ones were done in the
     // first phase and their last contacts (from the row below) are in this job, so all of

@@ -30,6 +30,7 @@
 
 mod awake;
 pub mod bodies;
+mod body_split;
 mod clearance;
 pub mod config;
 mod contact;

@@ -113,15 +113,21 @@ pub(crate) fn body_pressure(
     bodies: &mut [FluidBody],
     k: &StepConsts,
 ) {
-    let (ppw, vpp) = (k.pressure_per_weight, k.velocity_per_pressure);
     for bc in bcs {
         let a = bc.particle as usize;
-        let p = parts.pos[a];
-        let h = parts.pressure[a] + ppw * bc.weight;
-        let f = vpp * bc.weight * bc.mass * h * bc.normal;
+        let f = body_pressure_impulse(&parts.pressure, bc, k);
         parts.vel[a] -= k.particle_inv_mass * f;
-        bodies[bc.body as usize].apply_linear_impulse(f, p);
+        bodies[bc.body as usize].apply_linear_impulse(f, parts.pos[a]);
     }
+}
+
+/// The impulse of one body contact in `SolvePressure` (on the body; the particle gets minus
+/// it): a function of the pressures alone, never of a velocity.
+#[inline(always)]
+pub(crate) fn body_pressure_impulse(pressure: &[f32], bc: &BodyContact, k: &StepConsts) -> Vec2 {
+    let (ppw, vpp) = (k.pressure_per_weight, k.velocity_per_pressure);
+    let h = pressure[bc.particle as usize] + ppw * bc.weight;
+    vpp * bc.weight * bc.mass * h * bc.normal
 }
 
 /// `SolveDamping`: Gauss–Seidel over body contacts, then particle contacts, damping the
@@ -153,19 +159,36 @@ pub(crate) fn body_damping(
     bodies: &mut [FluidBody],
     k: &StepConsts,
 ) {
-    let (lin, quad) = (k.linear_damping, k.quadratic_damping);
     for bc in bcs {
         let a = bc.particle as usize;
         let body = &mut bodies[bc.body as usize];
         let p = parts.pos[a];
-        let v = body.velocity_at(p) - parts.vel[a];
-        let vn = v.dot(bc.normal);
-        if vn < 0.0 {
-            let damping = b2_max(lin * bc.weight, b2_min(-quad * vn, 0.5));
-            let f = damping * bc.mass * vn * bc.normal;
-            parts.vel[a] += k.particle_inv_mass * f;
+        if let Some(f) = damp_body_contact(&mut parts.vel[a], p, body, bc, k) {
             body.apply_linear_impulse(-f, p);
         }
+    }
+}
+
+/// One body contact of `SolveDamping` on the particle at `p` with velocity `v`: damps `v` and
+/// returns the impulse taken from the body (minus it goes to the body), if the pair approaches.
+#[inline(always)]
+pub(crate) fn damp_body_contact(
+    v: &mut Vec2,
+    p: Vec2,
+    body: &FluidBody,
+    bc: &BodyContact,
+    k: &StepConsts,
+) -> Option<Vec2> {
+    let (lin, quad) = (k.linear_damping, k.quadratic_damping);
+    let rel = body.velocity_at(p) - *v;
+    let vn = rel.dot(bc.normal);
+    if vn < 0.0 {
+        let damping = b2_max(lin * bc.weight, b2_min(-quad * vn, 0.5));
+        let f = damping * bc.mass * vn * bc.normal;
+        *v += k.particle_inv_mass * f;
+        Some(f)
+    } else {
+        None
     }
 }
 

@@ -41,6 +41,8 @@ pub struct ParticleSystem {
     grid: Grid,
     body_contacts: Vec<BodyContact>,
     body_contact_lists: Vec<Vec<BodyContact>>,
+    /// The fast pipeline's start of each fixture's run in `body_contacts` (`body_split`).
+    body_contact_starts: Vec<u32>,
     /// A box holding every particle, when known without a pass over them: the last damping
     /// pass's swept box grown by a diameter (a collision can leave a particle up to
     /// `linearSlop` outside it) and by every particle created since.
@@ -81,6 +83,7 @@ impl ParticleSystem {
             grid: Grid::default(),
             body_contacts: Vec::new(),
             body_contact_lists: Vec::new(),
+            body_contact_starts: Vec::new(),
             bounds_hint: None,
             near: NearFixtures::default(),
             group_count: 0,

@@ -20,6 +20,7 @@
 
 use super::{Clock, ParticleSystem};
 use crate::bodies::FluidBodies;
+use crate::body_split::ByFixture;
 use crate::config::StepConsts;
 use crate::coupling::{collide_deferred, update_body_contacts};
 use crate::fused;
@@ -65,14 +66,28 @@ impl ParticleSystem {
             .find_contacts_weighted(path, pos, inv_d, sq_d, w, h, rows_done, alongside);
         self.lap(&mut clock, |t| &mut t.contacts);
 
+        // Where each fixture's run of body contacts starts (`body_split`).
+        let starts = &mut self.body_contact_starts;
+        starts.clear();
+        starts.push(0);
+        let nf = bodies.fixtures().len().min(self.body_contact_lists.len());
+        for list in &self.body_contact_lists[..nf] {
+            starts.push(starts[starts.len() - 1] + list.len() as u32);
+        }
+        debug_assert_eq!(starts[nf] as usize, self.body_contacts.len());
+
         // 3. The body contacts' weights.
         fused::add_body_weights(&mut self.parts, &self.body_contacts, k);
         self.lap(&mut clock, |t| &mut t.weight);
 
         // 4. Pressure impulses.
         let (body_list, fixtures) = bodies.parts_mut();
-        let (parts, grid, bcs) = (&mut self.parts, &self.grid, &self.body_contacts);
-        fused::solve_pressure(parts, grid, bcs, body_list, k);
+        let by = ByFixture {
+            bcs: &self.body_contacts,
+            starts: &self.body_contact_starts,
+        };
+        let (parts, grid) = (&mut self.parts, &self.grid);
+        fused::solve_pressure(parts, grid, by, body_list, k);
         self.lap(&mut clock, |t| &mut t.pressure);
 
         // 5. Damping, then velocity limit, collision and position update row by row.
@@ -87,8 +102,12 @@ impl ParticleSystem {
             order_ready: &mut order_ready,
             cut,
         };
-        let (parts, grid, bcs) = (&mut self.parts, &self.grid, &self.body_contacts);
-        let swept = fused::damping_pass(parts, grid, bcs, body_list, k, end);
+        let by = ByFixture {
+            bcs: &self.body_contacts,
+            starts: &self.body_contact_starts,
+        };
+        let (parts, grid) = (&mut self.parts, &self.grid);
+        let swept = fused::damping_pass(parts, grid, by, body_list, k, end);
         (self.grid.order, self.grid.order_ready, self.grid.order_cut) = (order, order_ready, cut);
         self.lap(&mut clock, |t| &mut t.damping);
 
