@@ -151,6 +151,123 @@ pub(crate) fn damping_in_job(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bodies::{FluidBodies, FluidBodyDesc};
+    use crate::stages::{body_damping, body_pressure};
+    use crate::ParticleSystemDef;
+    use shoal_rigid::{CircleShape, Shape, Transform};
+
+    /// Particles 0..8 near a static body (fixtures 0 and 2) and a dynamic one (fixture 1):
+    /// some touch one fixture, some two static ones, some a static and the dynamic one.
+    fn scene() -> (Particles, FluidBodies, Vec<BodyContact>, Vec<u32>, Vec<u64>) {
+        let mut parts = Particles::default();
+        for i in 0..8 {
+            let f = i as f32;
+            let p = Vec2::new(0.3 * f, 0.1 * f - 0.2);
+            let v = Vec2::new(0.7 - 0.2 * f, 0.05 * f * f - 0.3);
+            parts.push(p, v, 0, 0);
+            parts.pressure[i] = 0.01 * (f + 1.0);
+        }
+        let mut bodies = FluidBodies::new();
+        bodies.push_body(FluidBodyDesc::fixed(0, Transform::IDENTITY));
+        let circle = Shape::Circle(CircleShape {
+            center: Vec2::ZERO,
+            radius: 0.5,
+        });
+        bodies.push_fixture(0, circle);
+        bodies.push_body(FluidBodyDesc {
+            key: 1,
+            transform: Transform::IDENTITY,
+            previous_transform: Transform::IDENTITY,
+            world_center: Vec2::new(0.4, 0.1),
+            linear_velocity: Vec2::new(-0.3, 0.2),
+            angular_velocity: 0.8,
+            inv_mass: 2.0,
+            inv_inertia: 5.0,
+        });
+        bodies.push_fixture(1, circle);
+        bodies.push_fixture_to(0, 2, circle);
+        let c = |particle: u32, body: u32, fixture: u32| {
+            let t = particle as f32 + 3.0 * fixture as f32;
+            BodyContact {
+                particle,
+                body,
+                fixture,
+                weight: 0.2 + 0.05 * t,
+                normal: Vec2::new(t.cos(), t.sin()),
+                mass: 0.004 + 0.001 * t,
+            }
+        };
+        // Fixture-major, each fixture's run in slot order.
+        let bcs = vec![
+            c(0, 0, 0),
+            c(2, 0, 0),
+            c(3, 0, 0),
+            c(6, 0, 0),
+            c(2, 1, 1),
+            c(4, 1, 1),
+            c(5, 1, 1),
+            c(1, 0, 2),
+            c(3, 0, 2),
+            c(5, 0, 2),
+            c(7, 0, 2),
+        ];
+        let starts = vec![0, 4, 7, 11];
+        // Fixture 1's box holds particles 2, 4, 5 (its contacts) and 7 (no contact).
+        let mut mask = vec![0u64; 8];
+        for a in [0, 2, 3, 6] {
+            mask[a] |= 1;
+        }
+        for a in [2, 4, 5, 7] {
+            mask[a] |= 2;
+        }
+        for a in [1, 3, 5, 7] {
+            mask[a] |= 4;
+        }
+        (parts, bodies, bcs, starts, mask)
+    }
+
+    fn bits(parts: &Particles, bodies: &FluidBodies) -> Vec<u32> {
+        let b = bodies.bodies().iter();
+        let bv = b.flat_map(|b| [b.linear_velocity.x, b.linear_velocity.y, b.angular_velocity]);
+        let pv = parts.vel.iter().flat_map(|v| [v.x, v.y]);
+        pv.chain(bv).map(f32::to_bits).collect()
+    }
+
+    /// The split gives liquidfun's serial loops bit for bit, whatever the jobs' cut.
+    #[test]
+    fn split_body_contacts_match_the_serial_loops() {
+        let def = ParticleSystemDef {
+            radius: 0.125,
+            density: 0.005,
+            ..Default::default()
+        };
+        let k = StepConsts::new(&def, 0.001).unwrap();
+        let (_, bodies0, bcs, starts, mask) = scene();
+        let by = ByFixture {
+            bcs: &bcs,
+            starts: &starts,
+        };
+        let (mut serial, mut sb) = (scene().0, bodies0.clone());
+        body_pressure(&mut serial, &bcs, sb.bodies_mut(), &k);
+        body_damping(&mut serial, &bcs, sb.bodies_mut(), &k);
+        let dynamic = dynamic_bits(bodies0.fixtures(), bodies0.bodies());
+        assert_eq!(dynamic, 2);
+        for cut in [vec![0, 8], vec![0, 3, 5, 8], vec![0, 1, 2, 3, 4, 5, 6, 7, 8]] {
+            let (mut split, mut b) = (scene().0, bodies0.clone());
+            pressure_bodies(&split, by, b.bodies_mut(), &k);
+            for w in cut.windows(2) {
+                let (lo, hi) = (w[0], w[1]);
+                pressure_in_job(by, &split.pressure, lo, &mut split.vel[lo..hi], &k);
+            }
+            damping_serial(&mut split, by, b.bodies_mut(), &mask, dynamic, &k);
+            for w in cut.windows(2) {
+                let (lo, hi) = (w[0], w[1]);
+                let (vel, pos) = (&mut split.vel[lo..hi], &split.pos[lo..hi]);
+                damping_in_job(by, b.bodies(), &mask, dynamic, lo, vel, pos, &k);
+            }
+            assert_eq!(bits(&split, &b), bits(&serial, &sb), "cut {cut:?}");
+        }
+    }
 
     fn contact(particle: u32, body: u32) -> BodyContact {
         BodyContact {
