@@ -33,7 +33,10 @@ impl ByFixture<'_> {
             let run = &self.bcs[w[0] as usize..w[1] as usize];
             debug_assert!(run.windows(2).all(|p| p[0].particle < p[1].particle));
             let from = run.partition_point(|c| (c.particle as usize) < lo);
-            for c in run[from..].iter().take_while(|c| (c.particle as usize) < hi) {
+            for c in run[from..]
+                .iter()
+                .take_while(|c| (c.particle as usize) < hi)
+            {
                 f(c);
             }
         }
@@ -144,7 +147,10 @@ pub(crate) fn damping_in_job(
         }
         let i = a - offset;
         let f = damp_body_contact(&mut vel[i], pos[i], body, bc, k);
-        debug_assert!(f.is_none() || body.inv_mass == 0.0, "a static body takes no impulse");
+        debug_assert!(
+            f.is_none() || body.inv_mass == 0.0,
+            "a static body takes no impulse"
+        );
     });
 }
 
@@ -252,7 +258,11 @@ mod tests {
         body_damping(&mut serial, &bcs, sb.bodies_mut(), &k);
         let dynamic = dynamic_bits(bodies0.fixtures(), bodies0.bodies());
         assert_eq!(dynamic, 2);
-        for cut in [vec![0, 8], vec![0, 3, 5, 8], vec![0, 1, 2, 3, 4, 5, 6, 7, 8]] {
+        for cut in [
+            vec![0, 8],
+            vec![0, 3, 5, 8],
+            vec![0, 1, 2, 3, 4, 5, 6, 7, 8],
+        ] {
             let (mut split, mut b) = (scene().0, bodies0.clone());
             pressure_bodies(&split, by, b.bodies_mut(), &k);
             for w in cut.windows(2) {
@@ -307,7 +317,11 @@ mod tests {
         );
         // Per particle, the order of the list.
         for p in [4, 9] {
-            let in_list: Vec<_> = bcs.iter().filter(|c| c.particle == p).map(|c| c.body).collect();
+            let in_list: Vec<_> = bcs
+                .iter()
+                .filter(|c| c.particle == p)
+                .map(|c| c.body)
+                .collect();
             let met: Vec<_> = seen.iter().filter(|c| c.0 == p).map(|c| c.1).collect();
             assert_eq!(in_list, met);
         }

@@ -135,7 +135,12 @@ impl ParticleSystem {
     pub(super) fn sort_fast(&mut self, inv_diameter: f32, fold_force: Option<f32>) {
         let g = &mut self.grid;
         let any_zombie = self.parts.zombie_count > 0;
-        g.sort_fast(&self.parts.pos, &self.parts.zombie, any_zombie, inv_diameter);
+        g.sort_fast(
+            &self.parts.pos,
+            &self.parts.zombie,
+            any_zombie,
+            inv_diameter,
+        );
         self.parts.permute(&g.order, &mut g.keys, true, fold_force);
         g.build_strips();
     }
