@@ -15,15 +15,15 @@
 //! `dry`: the dry kick (`dry_wall_kick`). `--mode parallel` steps the fluid in the default
 //! parallel order instead of liquidfun's (`LiquidfunOrder`, the default here).
 
+#[path = "shared/wall_kick.rs"]
+mod wall_kick;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::Vec2;
-use shoal::env::{
-    tank::build_walls, EnvResult, Environment, Simulation, StepSettings, Swimmer, SwimmerSpec,
-    Tank, TankDef,
-};
-use shoal::particles::{ParticleSystem, SolverMode};
-use shoal::swimmers::triangle::{LEFT_SIDE, RIGHT_SIDE};
+use shoal::env::{Environment, Simulation, StepSettings, SwimmerSpec, Tank, TankDef};
+use shoal::particles::SolverMode;
 use shoal::swimmers::StrokeShape;
+use wall_kick::{actuator_force, WallsOnly};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum Mode {
@@ -69,42 +69,6 @@ struct Args {
     /// Contact order of the particle solver.
     #[arg(long, value_enum, default_value_t = Mode::LiquidfunOrder, global = true)]
     mode: Mode,
-}
-
-/// The 8 m tank's walls and no water (as in tests/wall_hard_case.rs).
-struct WallsOnly;
-
-impl Environment for WallsOnly {
-    fn name(&self) -> &'static str {
-        "walls_only"
-    }
-
-    fn setup(
-        &mut self,
-        world: &mut shoal::rigid::World,
-        _swimmer: &Swimmer,
-        _step: &StepSettings,
-    ) -> EnvResult<()> {
-        build_walls(world, Vec2::ZERO, 8.0, 1.0)?;
-        Ok(())
-    }
-
-    fn prepare_step(
-        &mut self,
-        _world: &mut shoal::rigid::World,
-        _swimmer: &Swimmer,
-        _dt: f32,
-    ) -> EnvResult<()> {
-        Ok(())
-    }
-
-    fn fluid(&self) -> Option<&ParticleSystem> {
-        None
-    }
-
-    fn fluid_mut(&mut self) -> Option<&mut ParticleSystem> {
-        None
-    }
 }
 
 fn sync_gait() -> SwimmerSpec {
@@ -173,20 +137,6 @@ fn mass_centre(sim: &Simulation) -> (Vec2, Vec2) {
         p += body.mass() * body.linear_velocity();
     }
     (c / m, p / m)
-}
-
-/// Largest force (N) of the two actuated sides in the step just taken.
-fn actuator_force(sim: &Simulation) -> f32 {
-    let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
-        return 0.0;
-    };
-    [LEFT_SIDE, RIGHT_SIDE]
-        .iter()
-        .map(|&i| {
-            let joint = sim.world().joint(swimmer.body.springs[i]);
-            joint.as_distance().map_or(0.0, |d| d.impulse().abs()) / sim.settings().dt
-        })
-        .fold(0.0, f32::max)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

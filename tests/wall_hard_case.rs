@@ -30,32 +30,20 @@
 
 mod common;
 
+#[path = "../examples/shared/wall_kick.rs"]
+mod wall_kick;
+
 use glam::Vec2;
 use shoal_env::{Environment, Simulation, StepSettings, Swimmer, SwimmerSpec, Tank, TankDef};
 use shoal_particles::SolverMode;
 use shoal_swimmers::jet::{JetController, JetSwimmerDef};
-use shoal_swimmers::triangle::{LEFT_SIDE, RIGHT_SIDE};
 use shoal_swimmers::{Chemotaxis, StrokeShape};
+use wall_kick::{actuator_force, WallsOnly};
 
 /// Samples per speed window: 0.14 s, one jet stroke (45 rad/s) and two triangle strokes
 /// (90 rad/s), so the strokes' own back-and-forth (the jet's centroid swings at 11 m/s within
 /// a stroke in open water) averages out and what is left is travel.
 const WINDOW: usize = 14;
-
-/// Largest force (N) the triangle's actuated sides exert in the step just taken: the joint's
-/// accumulated impulse over the step length. 0 for a swimmer without actuated springs.
-fn actuator_force(sim: &Simulation) -> f32 {
-    let Swimmer::Triangle { swimmer, .. } = sim.swimmer() else {
-        return 0.0;
-    };
-    [LEFT_SIDE, RIGHT_SIDE]
-        .iter()
-        .map(|&i| {
-            let joint = sim.world().joint(swimmer.body.springs[i]);
-            joint.as_distance().unwrap().impulse().abs() / sim.settings().dt
-        })
-        .fold(0.0, f32::max)
-}
 
 /// Peak centroid speed (m/s, displacement over [`WINDOW`] 10 ms samples, once the strokes
 /// start at 0.7 s), the farthest distance reached along `heading` and the rebound from it (m),
@@ -522,40 +510,4 @@ fn sync_gait_speed_against_the_force_limit() {
         "limit {limit} N: x {x2:.3} m at 2 s, {x5:.3} m at 5 s, speed {:.3} m/s",
         (x5 - x2) / 3.0
     );
-}
-
-/// The 8 m tank's walls and no water.
-struct WallsOnly;
-
-impl Environment for WallsOnly {
-    fn name(&self) -> &'static str {
-        "walls_only"
-    }
-
-    fn setup(
-        &mut self,
-        world: &mut shoal_rigid::World,
-        _swimmer: &Swimmer,
-        _step: &StepSettings,
-    ) -> shoal_env::EnvResult<()> {
-        shoal_env::tank::build_walls(world, Vec2::ZERO, 8.0, 1.0)?;
-        Ok(())
-    }
-
-    fn prepare_step(
-        &mut self,
-        _world: &mut shoal_rigid::World,
-        _swimmer: &Swimmer,
-        _dt: f32,
-    ) -> shoal_env::EnvResult<()> {
-        Ok(())
-    }
-
-    fn fluid(&self) -> Option<&shoal_particles::ParticleSystem> {
-        None
-    }
-
-    fn fluid_mut(&mut self) -> Option<&mut shoal_particles::ParticleSystem> {
-        None
-    }
 }
