@@ -172,22 +172,8 @@ fn main() -> Result<(), String> {
     let kept = quiet.iter().filter(|&&q| q).count();
     if kept > 0 {
         println!("medians over the {kept} of {rounds} rounds with the rest of the machine quiet");
-        for v in walls.iter_mut() {
-            *v = v
-                .iter()
-                .zip(&quiet)
-                .filter(|(_, &q)| q)
-                .map(|(x, _)| *x)
-                .collect();
-        }
-        for v in stages.iter_mut() {
-            *v = v
-                .iter()
-                .zip(&quiet)
-                .filter(|(_, &q)| q)
-                .map(|(x, _)| *x)
-                .collect();
-        }
+        walls.iter_mut().for_each(|v| keep_quiet(v, &quiet));
+        stages.iter_mut().for_each(|v| keep_quiet(v, &quiet));
     } else {
         println!("no round had the rest of the machine quiet: medians over all {rounds}");
     }
@@ -220,4 +206,10 @@ fn main() -> Result<(), String> {
         ratio(2, 3)
     );
     Ok(())
+}
+
+/// Keeps the entries of the rounds marked quiet (one entry per round).
+fn keep_quiet<T>(v: &mut Vec<T>, quiet: &[bool]) {
+    let mut round = quiet.iter();
+    v.retain(|_| *round.next().unwrap_or(&false));
 }

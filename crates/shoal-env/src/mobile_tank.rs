@@ -165,6 +165,8 @@ pub struct MobileTank {
     follow: Vec2,
     owed: f32,
     order: Vec<(f32, u32)>,
+    /// Per slot: recycled by the current jump (scratch of `recycle_row`).
+    chosen: Vec<bool>,
     recycled: u64,
     strays_deleted: u64,
     particles_at_setup: usize,
@@ -184,6 +186,7 @@ impl MobileTank {
             follow: Vec2::ZERO,
             owed: 0.0,
             order: Vec::new(),
+            chosen: Vec::new(),
             recycled: 0,
             strays_deleted: 0,
             particles_at_setup: 0,
@@ -287,13 +290,13 @@ impl MobileTank {
             self.order
                 .select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
         }
-        // Mark the chosen ones by a key below any distance.
-        for i in 0..k {
-            self.order[i].0 = f32::NEG_INFINITY;
+        self.chosen.clear();
+        self.chosen.resize(n, false);
+        for &(_, slot) in &self.order[..k] {
+            self.chosen[slot as usize] = true;
         }
-        self.order.sort_unstable_by_key(|&(_, slot)| slot);
         for slot in 0..n {
-            let chosen = self.order[slot].0 == f32::NEG_INFINITY;
+            let chosen = self.chosen[slot];
             let p = self.fluid.positions()[slot];
             let u = p - self.center;
             let handle = self.fluid.handle(slot);
