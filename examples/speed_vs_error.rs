@@ -3,7 +3,7 @@
 //! outputs are described in [`shoal::sweep`].
 //!
 //! `cargo run --release --example speed_vs_error -- [--out out/speed_vs_error] [--starts 40]
-//!  [--b-duration 90] [--gait-duration 5] [--only env|dt|radius|floor] [--reference DIR]
+//!  [--b-duration 90] [--gait-duration 5] [--only env|dt|radius|floor] [--configs KEY,..] [--reference DIR]
 //!  [--threads 2] [--cost-steps 1000]`
 
 use clap::Parser;
@@ -27,6 +27,10 @@ struct Args {
     /// Run only this sweep (env, dt, radius or floor); the reference is always run.
     #[arg(long)]
     only: Option<String>,
+    /// Only the configurations whose folder name contains one of these (comma-separated,
+    /// e.g. `open_reach0.25,mobile_reach1.5`); the reference is always run.
+    #[arg(long, value_delimiter = ',')]
+    configs: Vec<String>,
     /// An existing `shoal run` output folder of scenarios/tank_swimmer_b.ron with the same
     /// starts and duration, used as the reference B set instead of running it.
     #[arg(long)]
@@ -47,6 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         b_duration: a.b_duration,
         gait_duration: a.gait_duration,
         only: a.only,
+        configs: a.configs,
         reference: a.reference,
         threads: a.threads,
         cost_steps: a.cost_steps,

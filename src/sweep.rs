@@ -7,21 +7,25 @@
 //! env|dt|radius|floor] [--reference DIR] [--threads 2]`, or in code with [`run_sweep`].
 //!
 //! Sweeps (each configuration differs from the reference in one thing):
-//! * `env`: the tank at 10, 14 and 20 m, the cloud at reach 0.25 (the default), 0.33, 0.75 and
-//!   1.5 body lengths,
-//!   the mobile tank at reach 0.75, 1.5 and 2.5, drag;
+//! * `env`: the tank at 10, 14 and 20 m, open water (the default reduced environment) at reach
+//!   0.25 (its default), 0.5 and 1.0 body lengths, the paper's cloud at reach 0.25 (its
+//!   default), 0.33, 0.75 and 1.5, the mobile tank at reach 0.75, 1.5 (its default) and 2.5,
+//!   drag;
 //! * `dt`: 0.5 and 2 ms, each with liquidfun's per-step rules and with the dt-consistent
 //!   scaling (`TimeScaling::PAPER`; at 1 ms both are the reference fluid, bit for bit; at 2 ms
 //!   the scaling refuses the step, the reference fluid being unstable there — a FAILED row),
 //!   and 2 ms with the fluid in two 1 ms particle sub-steps — Swimmer B and the gaits in the
-//!   cloud, the gaits also in the 20 m tank;
-//! * `radius`: r = 0.1 and 0.15 m (0.125 is the reference) — B and the gaits in the cloud,
+//!   default reduced environment (open water), the gaits also in the 20 m tank;
+//! * `radius`: r = 0.1 and 0.15 m (0.125 is the reference) — B and the gaits in open water,
 //!   the gaits also in the tank. Stride, particle mass and velocity limit follow from the
 //!   diameter as in liquidfun; nothing else is changed (so the fluid's stiffness in physical
 //!   time, ∝ d/dt², changes with the radius too: that is part of what is measured);
-//! * `floor`: the default cloud in liquidfun's contact order — the same fluid as the default
-//!   (parallel) cloud up to float rounding, so its differences from that cloud are the chaos
-//!   floor below which no error means anything (reported under the table).
+//! * `floor`: open water and the paper's cloud, each also in liquidfun's contact order — the
+//!   same fluid as the parallel solver's up to float rounding, so the differences of each pair
+//!   are the chaos floor below which no error means anything (reported under the table).
+//!
+//! `configs` (`--configs a,b`) keeps only the configurations whose folder name contains one of
+//! the given strings (the reference is always run), to run a few of them at more starts.
 //!
 //! Per configuration: wall time per simulated second (mean over its runs, each run on one
 //! worker of a `--threads` pool, so concurrent runs share the machine), the forward speed of
@@ -37,8 +41,8 @@
 //! fail (unstable, non-finite) are listed as FAILED rows with the error.
 
 use crate::env::{
-    DragDef, EnvironmentDef, MobileTankDef, ParticleCloudDef, Scenario, StepSettings, TankDef,
-    WaterDef,
+    DragDef, EnvironmentDef, MobileTankDef, OpenWaterDef, ParticleCloudDef, Scenario,
+    StepSettings, TankDef, WaterDef,
 };
 use crate::experiments::{gait_rates, open_loop_gait};
 use crate::particles::{SolverMode, TimeScaling};
@@ -65,6 +69,9 @@ pub struct SweepOptions {
     pub gait_duration: f64,
     /// Run only this sweep (env, dt, radius or floor); the reference is always run.
     pub only: Option<String>,
+    /// Run only the configurations whose folder name contains one of these (empty: all); the
+    /// reference is always run.
+    pub configs: Vec<String>,
     /// An existing `shoal run` output folder of scenarios/tank_swimmer_b.ron with the same
     /// starts and duration, used as the reference B set instead of running it.
     pub reference: Option<PathBuf>,
@@ -87,6 +94,7 @@ impl Default for SweepOptions {
             b_duration: 90.0,
             gait_duration: 5.0,
             only: None,
+            configs: Vec::new(),
             reference: None,
             threads: 2,
             cost_steps: 1000,
@@ -141,6 +149,8 @@ enum Kind {
     Cloud(f32),
     /// Mobile tank of this reach, body lengths.
     Mobile(f32),
+    /// Open water of this reach, body lengths.
+    Open(f32),
     Drag,
 }
 
@@ -185,6 +195,7 @@ impl Config {
             Kind::Tank(s) => format!("tank{s}m"),
             Kind::Cloud(r) => format!("cloud_reach{r}"),
             Kind::Mobile(r) => format!("mobile_reach{r}"),
+            Kind::Open(r) => format!("open_reach{r}"),
             Kind::Drag => "drag".into(),
         };
         let rule = if self.physical { "physical" } else { "perstep" };
@@ -216,6 +227,7 @@ impl Config {
             Kind::Tank(s) => format!("tank {s} m"),
             Kind::Cloud(r) => format!("cloud, reach {r}"),
             Kind::Mobile(r) => format!("mobile tank, reach {r}"),
+            Kind::Open(r) => format!("open water, reach {r}"),
             Kind::Drag => "drag".into(),
         };
         let mut s = env;
@@ -261,6 +273,11 @@ impl Config {
                 water,
                 ..MobileTankDef::default()
             }),
+            Kind::Open(reach) => EnvironmentDef::OpenWater(OpenWaterDef {
+                reach_body_lengths: reach,
+                water,
+                ..OpenWaterDef::default()
+            }),
             Kind::Drag => EnvironmentDef::Drag(DragDef::default()),
         }
     }
@@ -295,6 +312,9 @@ fn sweeps() -> Vec<Config> {
     for side in [10.0, 14.0] {
         v.push(base("env", Kind::Tank(side), false));
     }
+    for reach in [open_reach(), 0.5, 1.0] {
+        v.push(base("env", Kind::Open(reach), true));
+    }
     for reach in [default_reach(), 0.33, 0.75, 1.5] {
         v.push(base("env", Kind::Cloud(reach), true));
     }
@@ -302,10 +322,7 @@ fn sweeps() -> Vec<Config> {
         v.push(base("env", Kind::Mobile(reach), true));
     }
     v.push(base("env", Kind::Drag, true));
-    for (kind, b) in [
-        (Kind::Cloud(default_reach()), true),
-        (Kind::Tank(20.0), false),
-    ] {
+    for (kind, b) in [(Kind::Open(open_reach()), true), (Kind::Tank(20.0), false)] {
         for dt in [0.0005, 0.002] {
             for physical in [false, true] {
                 v.push(Config {
@@ -322,10 +339,7 @@ fn sweeps() -> Vec<Config> {
             ..base("dt", kind, b)
         });
     }
-    for (kind, b) in [
-        (Kind::Cloud(default_reach()), true),
-        (Kind::Tank(20.0), false),
-    ] {
+    for (kind, b) in [(Kind::Open(open_reach()), true), (Kind::Tank(20.0), false)] {
         for radius in [0.1, 0.15] {
             v.push(Config {
                 radius,
@@ -333,13 +347,20 @@ fn sweeps() -> Vec<Config> {
             });
         }
     }
-    // The default cloud twice, differing only in float rounding.
-    v.push(base("floor", Kind::Cloud(default_reach()), true));
-    v.push(Config {
-        liquidfun_order: true,
-        ..base("floor", Kind::Cloud(default_reach()), true)
-    });
+    // Open water and the default cloud twice each, differing only in float rounding.
+    for kind in [Kind::Open(open_reach()), Kind::Cloud(default_reach())] {
+        v.push(base("floor", kind, true));
+        v.push(Config {
+            liquidfun_order: true,
+            ..base("floor", kind, true)
+        });
+    }
     v
+}
+
+/// Open water's default reach, body lengths (`OpenWaterDef::default()`).
+fn open_reach() -> f32 {
+    OpenWaterDef::default().reach_body_lengths
 }
 
 /// The default cloud's reach, body lengths (`ParticleCloudDef::default()`).
@@ -575,6 +596,9 @@ pub fn run_sweep(opts: &SweepOptions) -> Result<String, Box<dyn std::error::Erro
         if opts.only.as_deref().is_some_and(|o| o != c.sweep) {
             continue;
         }
+        if !opts.configs.is_empty() && !opts.configs.iter().any(|k| c.key().contains(k.as_str())) {
+            continue;
+        }
         match configs.iter().position(|k| k.key() == c.key()) {
             Some(i) => {
                 assert_eq!(
@@ -645,7 +669,7 @@ fn markdown(rows: &[(Config, Row)], opts: &SweepOptions) -> String {
          Swimmer B: {} starts of scenarios/tank_swimmer_b.ron (seed 1), {} s; gaits: {} s from rest, rates after 0.7 s.\n\
          Cost: wall seconds per simulated second, {}.\n\
          Errors: |value − reference value|; B: mean distance between endpoints of the same start.\n\
-         The dt and radius sweeps run Swimmer B in the default cloud (reach {}) and the gaits in the cloud and in the 20 m tank; the 10 and 14 m tanks run the gaits only.\n",
+         The dt and radius sweeps run Swimmer B and the gaits in open water (reach {}), the gaits also in the 20 m tank; the 10 and 14 m tanks run the gaits only.\n",
         opts.reference
             .as_ref()
             .map_or(String::new(), |d| format!("; its B set from {}", d.display())),
@@ -660,7 +684,7 @@ fn markdown(rows: &[(Config, Row)], opts: &SweepOptions) -> String {
         } else {
             format!("mean over the configuration's runs, {} runs at a time", opts.threads)
         },
-        default_reach(),
+        open_reach(),
     );
     s += "| # | sweep | configuration | cost (s/s) | forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |\n";
     s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -688,23 +712,26 @@ fn markdown(rows: &[(Config, Row)], opts: &SweepOptions) -> String {
             status
         );
     }
-    let cloud_key = Config {
-        kind: Kind::Cloud(default_reach()),
-        ..REFERENCE
-    }
-    .key();
-    let cloud = rows.iter().position(|(c, _)| c.key() == cloud_key);
-    let floor = rows.iter().position(|(c, _)| c.liquidfun_order);
-    if let (Some(a), Some(b)) = (cloud, floor) {
-        let (ra, rb) = (&rows[a].1, &rows[b].1);
+    // Each liquidfun-order row against the same configuration in the parallel solver.
+    for (b, (c, rb)) in rows.iter().enumerate().filter(|(_, (c, _))| c.liquidfun_order) {
+        let twin = Config {
+            liquidfun_order: false,
+            ..c.clone()
+        }
+        .key();
+        let Some(a) = rows.iter().position(|(k, _)| k.key() == twin) else {
+            continue;
+        };
+        let ra = &rows[a].1;
         let diff = |x: Option<f32>, y: Option<f32>| {
             fmt_opt(x.zip(y).map(|(x, y)| (x - y).abs() as f64), 3)
         };
         let _ = writeln!(
             s,
-            "\nChaos floor (rows {} and {}: the same cloud fluid, parallel vs liquidfun contact order, i.e. float rounding only): \
+            "\nChaos floor of {} (rows {} and {}: the same fluid, parallel vs liquidfun contact order, i.e. float rounding only): \
              B endpoints {} m apart on average, forward speeds {} m/s, turning rates {} rad/s. \
              Errors of this size are not distinguishable from the reference.",
+            ra.label,
             a + 1,
             b + 1,
             fmt_opt(endpoint_error(ra, rb).map(|e| e.0), 2),
