@@ -1,7 +1,9 @@
-//! The jet-propelled swimmer in the three particle environments (the paper's Figures 8, 9 and
-//! 16): straight travel (both chambers) and turns (one chamber) in the 20 m tank, the particle
-//! cloud and the mobile tank. Prints speed and turning rate per run, the mobile tank's speed as
-//! a fraction of the tank's, and writes a CSV per run, `table.md` and a trajectory plot per
+//! The jet-propelled swimmer in the particle environments (the paper's Figures 8, 9 and 16):
+//! straight travel (both chambers) and turns (one chamber) in the 20 m tank, the particle
+//! cloud, the mobile tank, open water (the default reduced environment) and a 40 m tank (the
+//! reference for the jet's speed: in the 20 m tank the straight run meets the wall before its
+//! speed settles). Prints speed and turning rate per run, each environment's straight speed as
+//! a fraction of both tanks', and writes a CSV per run, `table.md` and a trajectory plot per
 //! environment (`jet_<environment>.png`).
 //!
 //! `cargo run --release --example jet_environments -- [--duration 3.7] [--out out/jet_environments]`
@@ -11,7 +13,7 @@
 
 use clap::Parser;
 use shoal::env::SwimmerSpec;
-use shoal::env::{EnvironmentDef, MobileTankDef, ParticleCloudDef};
+use shoal::env::{EnvironmentDef, MobileTankDef, OpenWaterDef, ParticleCloudDef};
 use shoal::experiments::{run_gait_table, tank, GaitResult};
 use shoal::render::figures::Run;
 use shoal::sets::{plot_runs, read_csv_path};
@@ -54,6 +56,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "mobile_tank",
             EnvironmentDef::MobileTank(MobileTankDef::default()),
         ),
+        (
+            "open_water",
+            EnvironmentDef::OpenWater(OpenWaterDef::default()),
+        ),
+        ("tank40", tank(40.0)),
     ];
     let strokes = [
         ("straight", JetStroke::Both),
@@ -94,10 +101,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         notes += &format!("plot: {}\n", png.display());
     }
     let speed = |n: &str| find(&results, n).map_or(f32::NAN, |r| r.forward_speed);
-    for e in ["cloud", "mobile_tank"] {
+    for e in ["cloud", "mobile_tank", "open_water"] {
+        let v = speed(&format!("straight_{e}"));
         notes += &format!(
-            "straight speed in the {e} / in the tank: {:.2}\n",
-            speed(&format!("straight_{e}")) / speed("straight_tank")
+            "straight speed in the {e} / in the 20 m tank: {:.2}; / in the 40 m tank: {:.2}\n",
+            v / speed("straight_tank"),
+            v / speed("straight_tank40")
         );
     }
     for (e, _) in &envs {
