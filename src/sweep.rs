@@ -41,8 +41,8 @@
 //! fail (unstable, non-finite) are listed as FAILED rows with the error.
 
 use crate::env::{
-    DragDef, EnvironmentDef, MobileTankDef, OpenWaterDef, ParticleCloudDef, Scenario,
-    StepSettings, TankDef, WaterDef,
+    DragDef, EnvironmentDef, MobileTankDef, OpenWaterDef, ParticleCloudDef, Scenario, StepSettings,
+    TankDef, WaterDef,
 };
 use crate::experiments::{gait_rates, open_loop_gait};
 use crate::particles::{SolverMode, TimeScaling};
@@ -713,7 +713,11 @@ fn markdown(rows: &[(Config, Row)], opts: &SweepOptions) -> String {
         );
     }
     // Each liquidfun-order row against the same configuration in the parallel solver.
-    for (b, (c, rb)) in rows.iter().enumerate().filter(|(_, (c, _))| c.liquidfun_order) {
+    for (b, (c, rb)) in rows
+        .iter()
+        .enumerate()
+        .filter(|(_, (c, _))| c.liquidfun_order)
+    {
         let twin = Config {
             liquidfun_order: false,
             ..c.clone()
