@@ -589,7 +589,33 @@ pub fn run_sweep(opts: &SweepOptions) -> Result<String, Box<dyn std::error::Erro
         }
     }
     std::fs::create_dir_all(&opts.out)?;
-    // The configurations, merged when two sweeps hold the same one.
+    let (configs, sweeps_of) = selected(opts);
+    let mut rows = Vec::new();
+    for (i, (config, sweeps)) in configs.iter().zip(&sweeps_of).enumerate() {
+        eprintln!("[{}/{}] {}", i + 1, configs.len(), config.label());
+        let reference_b = (i == 0).then_some(opts.reference.as_deref()).flatten();
+        let mut row = evaluate(config, opts, reference_b);
+        row.sweeps = sweeps.clone();
+        for f in &row.failures {
+            eprintln!("  FAILED {f}");
+        }
+        rows.push((config.clone(), row));
+    }
+    let table = markdown(&rows, opts);
+    std::fs::write(opts.out.join("speed_vs_error.md"), &table)?;
+    let png = opts.out.join("speed_vs_error.png");
+    save_png(&chart(&rows)?, &png)?;
+    eprintln!(
+        "wrote {} and {}",
+        opts.out.join("speed_vs_error.md").display(),
+        png.display()
+    );
+    Ok(table)
+}
+
+/// The configurations `opts` selects, the reference first, each with the sweeps that hold it
+/// (merged when two sweeps hold the same one).
+fn selected(opts: &SweepOptions) -> (Vec<Config>, Vec<Vec<&'static str>>) {
     let mut configs: Vec<Config> = vec![REFERENCE];
     let mut sweeps_of: Vec<Vec<&'static str>> = vec![vec!["reference"]];
     for c in sweeps() {
@@ -616,27 +642,7 @@ pub fn run_sweep(opts: &SweepOptions) -> Result<String, Box<dyn std::error::Erro
             }
         }
     }
-    let mut rows = Vec::new();
-    for (i, (config, sweeps)) in configs.iter().zip(&sweeps_of).enumerate() {
-        eprintln!("[{}/{}] {}", i + 1, configs.len(), config.label());
-        let reference_b = (i == 0).then_some(opts.reference.as_deref()).flatten();
-        let mut row = evaluate(config, opts, reference_b);
-        row.sweeps = sweeps.clone();
-        for f in &row.failures {
-            eprintln!("  FAILED {f}");
-        }
-        rows.push((config.clone(), row));
-    }
-    let table = markdown(&rows, opts);
-    std::fs::write(opts.out.join("speed_vs_error.md"), &table)?;
-    let png = opts.out.join("speed_vs_error.png");
-    save_png(&chart(&rows)?, &png)?;
-    eprintln!(
-        "wrote {} and {}",
-        opts.out.join("speed_vs_error.md").display(),
-        png.display()
-    );
-    Ok(table)
+    (configs, sweeps_of)
 }
 
 /// Cost and errors of every row against the reference (row 0): (cost, B endpoint error,
@@ -836,4 +842,69 @@ fn chart(rows: &[(Config, Row)]) -> Result<Pixmap, crate::render::RenderError> {
         panel(|x| x.2, "forward-speed error (m/s)")?,
     ];
     tile(&panels, 2, 0, Rgba::WHITE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys(opts: &SweepOptions) -> Vec<String> {
+        selected(opts).0.iter().map(Config::key).collect()
+    }
+
+    #[test]
+    fn configs_filter_keeps_the_reference_and_the_matching_configurations() {
+        let opts = SweepOptions {
+            configs: vec!["open_reach0.25_dt1ms_perstep_r0.125".into()],
+            ..SweepOptions::default()
+        };
+        let (configs, sweeps) = selected(&opts);
+        let k: Vec<String> = configs.iter().map(Config::key).collect();
+        assert_eq!(
+            k,
+            [
+                "tank20m_dt1ms_perstep_r0.125",
+                "open_reach0.25_dt1ms_perstep_r0.125",
+                "open_reach0.25_dt1ms_perstep_r0.125_lforder",
+            ]
+        );
+        // The default open water is in the env and floor sweeps, merged into one row.
+        assert_eq!(sweeps[1], ["env", "floor"]);
+        assert!(configs[1].b && configs[1].gaits);
+    }
+
+    #[test]
+    fn every_liquidfun_order_row_has_its_parallel_twin() {
+        let all = keys(&SweepOptions::default());
+        let (configs, _) = selected(&SweepOptions::default());
+        let twins: Vec<String> = configs
+            .iter()
+            .filter(|c| c.liquidfun_order)
+            .map(|c| {
+                Config {
+                    liquidfun_order: false,
+                    ..c.clone()
+                }
+                .key()
+            })
+            .collect();
+        assert_eq!(twins.len(), 2, "open water and the cloud");
+        for t in twins {
+            assert!(all.contains(&t), "{t} missing");
+        }
+        // No two configurations share a folder.
+        let mut unique = all.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), all.len());
+    }
+
+    #[test]
+    fn only_keeps_one_sweep_and_the_reference() {
+        let opts = SweepOptions {
+            only: Some("floor".into()),
+            ..SweepOptions::default()
+        };
+        assert_eq!(keys(&opts).len(), 5, "reference, two pairs");
+    }
 }
