@@ -106,6 +106,7 @@ impl Particles {
     }
 
     /// Slot of a live (not yet destroyed) particle.
+    #[inline]
     pub fn slot(&self, h: ParticleHandle) -> Option<usize> {
         let i = h.index as usize;
         if i >= self.handle_slot.len() || self.handle_generation[i] != h.generation {
@@ -118,6 +119,7 @@ impl Particles {
         Some(slot as usize)
     }
 
+    #[inline]
     pub fn handle_of(&self, slot: usize) -> ParticleHandle {
         let index = self.handle[slot];
         ParticleHandle {

@@ -237,11 +237,13 @@ impl ParticleSystem {
     }
 
     /// Current slot of a live particle (valid until the next step).
+    #[inline]
     pub fn index_of(&self, h: ParticleHandle) -> Option<usize> {
         self.parts.slot(h)
     }
 
     /// Handle of the particle in `slot`.
+    #[inline]
     pub fn handle(&self, slot: usize) -> ParticleHandle {
         self.parts.handle_of(slot)
     }
