@@ -447,7 +447,9 @@ pub(crate) fn nearly_sorted_insertion(v: &mut [(u64, u32)]) -> bool {
 fn insert_back(v: &mut [(u64, u32)], i: usize, budget: &mut usize) -> bool {
     let x = v[i];
     let mut j = i;
-    while j > 0 && v[j - 1] > x {
+    // Keys alone: ties keep their order, which is slot order in every caller (pairs filled
+    // in slot order), so this is the pairs' order with fewer comparisons.
+    while j > 0 && v[j - 1].0 > x.0 {
         v[j] = v[j - 1];
         j -= 1;
     }
