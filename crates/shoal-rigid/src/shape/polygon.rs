@@ -275,28 +275,32 @@ impl PolygonShape {
 
     pub(crate) fn compute_distance(&self, xf: &Transform, p: Vec2) -> PointDistance {
         let local = xf.apply_inv(p);
+        let (vertices, normals) = (self.vertices(), self.normals());
+        // The loops keep the index of the best vertex, not its vector: an integer select per
+        // vertex instead of a vector one, and the same values.
         let mut max_distance = f32::MIN;
-        let mut normal_for_max = local;
-        for (&v, &n) in self.vertices().iter().zip(self.normals()) {
+        let mut face = None;
+        for (i, (&v, &n)) in vertices.iter().zip(normals).enumerate() {
             let dot = n.dot(local - v);
             if dot > max_distance {
                 max_distance = dot;
-                normal_for_max = n;
+                face = Some(i);
             }
         }
+        let normal_for_max = face.map_or(local, |i| normals[i]);
         if max_distance > 0.0 {
             // liquidfun compares with vertex distances; for a convex polygon these are never
             // smaller than the face-plane distance, so this keeps the face result in practice.
-            let mut min_distance = normal_for_max;
+            let mut nearest = None;
             let mut min_distance2 = max_distance * max_distance;
-            for &v in self.vertices() {
-                let dv = local - v;
-                let d2 = dv.length_squared();
+            for (i, &v) in vertices.iter().enumerate() {
+                let d2 = (local - v).length_squared();
                 if min_distance2 > d2 {
-                    min_distance = dv;
+                    nearest = Some(i);
                     min_distance2 = d2;
                 }
             }
+            let min_distance = nearest.map_or(normal_for_max, |i| local - vertices[i]);
             let (_, normal) = normalize(xf.q.apply(min_distance));
             PointDistance {
                 distance: min_distance2.sqrt(),
