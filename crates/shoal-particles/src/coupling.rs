@@ -138,7 +138,8 @@ pub(crate) struct NearFixtures {
     /// a ray ending closer than that to the particle hits none of them.
     pub room: Vec<f32>,
     pub list: Vec<u32>,
-    /// Per fixture, the slots of its search box in key order, each with its
+    /// Per fixture, the slots of its search box in key order that may touch it (not proven
+    /// clear by more than the contact range), each with its
     /// [`crate::clearance::Clearance::room`].
     pub candidates: Vec<Vec<(u32, f32)>>,
     /// Search window of each fixture, in fixture order.
@@ -155,13 +156,14 @@ pub(crate) fn fixture_bit(f: usize) -> u64 {
 
 impl NearFixtures {
     /// Marks the particles of every fixture's search box (`keys` sorted, one per slot, at
-    /// `pos`), for the first sub-step if `carried`.
+    /// `pos`), for the first sub-step if `carried`; those not proven farther than `diameter`
+    /// from the fixture are its body-contact candidates.
     pub fn mark(
         &mut self,
         keys: &[u64],
         pos: &[Vec2],
         bodies: &FluidBodies,
-        inv_d: f32,
+        (diameter, inv_d): (f32, f32),
         carried: bool,
     ) {
         self.mask.resize(keys.len(), 0);
@@ -182,7 +184,16 @@ impl NearFixtures {
             keys_in_box(keys, aabb.lower, aabb.upper, inv_d, |a| {
                 let p = pos[a];
                 let clear = clearance.room(p);
-                candidates.push((a as u32, clear));
+                // `update_body_contacts` skips a particle proven out of contact range (its
+                // distance would find no contact), so only the others are listed.
+                if diameter < clear {
+                    debug_assert!({
+                        let body = &bodies.bodies()[fixture.body as usize];
+                        fixture.shape.compute_distance(&body.transform, p).distance >= diameter
+                    });
+                } else {
+                    candidates.push((a as u32, clear));
+                }
                 let carry = if carried { clearance.carry(p) } else { 0.0 };
                 // Never NaN (`max` drops it), so `min` below keeps every fixture's bound.
                 let r = (clear - carry).max(f32::NEG_INFINITY);

@@ -52,7 +52,7 @@ impl ParticleSystem {
         let (out, lists) = (&mut self.body_contacts, &mut self.body_contact_lists);
         let near = &mut self.near;
         let alongside = |keys: &[u64]| {
-            near.mark(keys, pos, bodies, inv_d, first_iteration);
+            near.mark(keys, pos, bodies, (k.diameter, inv_d), first_iteration);
             update_body_contacts(pos, keys, hint, bodies, k, out, lists, true, Some(near));
             fused::solve_gravity(vel, k);
         };
