@@ -398,3 +398,71 @@ fn copy_through<T: Copy>(to: &mut [T], from: &[T], perm: &[(u64, u32)]) {
         *t = from[old as usize];
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `n` particles with distinct values in every array and a pending force on every third.
+    fn particles(n: usize) -> (Particles, Vec<ParticleHandle>) {
+        let mut p = Particles::default();
+        let hs = (0..n)
+            .map(|i| {
+                let x = i as f32;
+                p.push(
+                    Vec2::new(x, -x),
+                    Vec2::new(0.5 * x, 1.0),
+                    i as u32,
+                    7 * i as u32,
+                )
+            })
+            .collect();
+        for i in (0..n).step_by(3) {
+            p.force[i] = Vec2::new(0.25 * i as f32, -3.0);
+        }
+        p.has_force = true;
+        (p, hs)
+    }
+
+    /// A permutation far from the identity: odd slots first, each half reversed.
+    fn perm(n: usize) -> Vec<(u64, u32)> {
+        let odd = (1..n).step_by(2).rev();
+        let even = (0..n).step_by(2).rev();
+        odd.chain(even)
+            .enumerate()
+            .map(|(i, old)| (1000 + i as u64, old as u32))
+            .collect()
+    }
+
+    /// Both renumbering loops (one loop for all arrays up to `ONE_LOOP_MAX` slots, one loop
+    /// per array above) give every array, key and handle its old slot's entry, with the
+    /// pending force folded in exactly as `v + c·f` or carried over.
+    #[test]
+    fn renumbering_moves_every_entry_with_its_slot() {
+        for n in [0, 1, 7, 300, ONE_LOOP_MAX, ONE_LOOP_MAX + 1, 5000] {
+            for fold in [None, Some(0.125f32)] {
+                let (mut p, hs) = particles(n);
+                let old = (p.pos.clone(), p.vel.clone(), p.force.clone());
+                let (old_group, old_color) = (p.group.clone(), p.color.clone());
+                let order = perm(n);
+                let mut keys = Vec::new();
+                p.permute(&order, &mut keys, false, fold);
+                for (i, &(key, o)) in order.iter().enumerate() {
+                    let o = o as usize;
+                    assert_eq!(p.pos[i], old.0[o], "n {n}, slot {i}");
+                    let v = match fold {
+                        Some(c) => old.1[o] + c * old.2[o],
+                        None => old.1[o],
+                    };
+                    assert_eq!(p.vel[i], v, "n {n}, slot {i}");
+                    let f = if fold.is_some() { Vec2::ZERO } else { old.2[o] };
+                    assert_eq!(p.force[i], f, "n {n}, slot {i}");
+                    assert_eq!((p.group[i], p.color[i]), (old_group[o], old_color[o]));
+                    assert_eq!(keys[i], key);
+                    assert_eq!(p.slot(hs[o]), Some(i), "n {n}: handle of old slot {o}");
+                }
+                assert_eq!(p.has_force, fold.is_none());
+            }
+        }
+    }
+}
