@@ -436,6 +436,79 @@ mod tests {
         assert!((d.distance - 0.4).abs() < 1e-6);
     }
 
+    /// `compute_distance` as it was written first, carrying the best face's normal and the
+    /// nearest vertex's offset instead of their indices: the reference for the bits.
+    fn distance_carrying_vectors(poly: &PolygonShape, xf: &Transform, p: Vec2) -> PointDistance {
+        let local = xf.apply_inv(p);
+        let mut max_distance = f32::MIN;
+        let mut normal_for_max = local;
+        for (&v, &n) in poly.vertices().iter().zip(poly.normals()) {
+            let dot = n.dot(local - v);
+            if dot > max_distance {
+                max_distance = dot;
+                normal_for_max = n;
+            }
+        }
+        if max_distance > 0.0 {
+            let mut min_distance = normal_for_max;
+            let mut min_distance2 = max_distance * max_distance;
+            for &v in poly.vertices() {
+                let dv = local - v;
+                let d2 = dv.length_squared();
+                if min_distance2 > d2 {
+                    min_distance = dv;
+                    min_distance2 = d2;
+                }
+            }
+            let (_, normal) = normalize(xf.q.apply(min_distance));
+            PointDistance {
+                distance: min_distance2.sqrt(),
+                normal,
+            }
+        } else {
+            PointDistance {
+                distance: max_distance,
+                normal: xf.q.apply(normal_for_max),
+            }
+        }
+    }
+
+    #[test]
+    fn distance_equals_the_vector_carrying_loops_bit_for_bit() {
+        // A fixed stream of points (a 32-bit LCG), inside, near and far from a thin box, a
+        // triangle and an octagon, each turned and moved.
+        let mut state = 12345u32;
+        let mut next = move || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1u32 << 24) as f32 * 2.0 - 1.0
+        };
+        let octagon: Vec<Vec2> = (0..8)
+            .map(|i| Vec2::from_angle(i as f32 * std::f32::consts::FRAC_PI_4) * 0.3)
+            .collect();
+        let shapes = [
+            PolygonShape::new_oriented_box(0.75, 0.02, Vec2::new(0.1, -0.2), 0.3).unwrap(),
+            PolygonShape::new(&[Vec2::ZERO, Vec2::new(1.0, 0.1), Vec2::new(0.2, 0.9)]).unwrap(),
+            PolygonShape::new(&octagon).unwrap(),
+        ];
+        let bits = |d: PointDistance| {
+            (
+                d.distance.to_bits(),
+                d.normal.x.to_bits(),
+                d.normal.y.to_bits(),
+            )
+        };
+        for shape in &shapes {
+            for _ in 0..2000 {
+                let xf = Transform::new(Vec2::new(5.0 * next(), 5.0 * next()), 3.2 * next());
+                let p = xf.p
+                    + Vec2::new(next(), next()) * [0.05, 1.0, 3.0][(next().abs() * 2.99) as usize];
+                let got = shape.compute_distance(&xf, p);
+                let want = distance_carrying_vectors(shape, &xf, p);
+                assert_eq!(bits(got), bits(want), "point {p}, transform {xf:?}");
+            }
+        }
+    }
+
     #[test]
     fn ray_from_outside_hits_and_from_inside_misses() {
         let b = PolygonShape::new_box(0.5, 0.025).unwrap();
