@@ -315,10 +315,6 @@ fn gather_range(
         return;
     }
     let perm = &perm[offset..offset + n];
-    if n <= ONE_LOOP_MAX {
-        gather_in_one_loop(perm, from, to, offset, slots);
-        return;
-    }
     // One array at a time: a loop of one plain copy each keeps to two streams.
     copy_through(to.pos, from.pos, perm);
     if let Some(c) = from.fold {
@@ -337,59 +333,15 @@ fn gather_range(
         *k = key;
     }
     for (i, &h) in to.handle.iter().enumerate() {
-        point_handle(slots, h, offset + i);
+        assert!(
+            (h as usize) < slots.1,
+            "handle {h} outside the handle table"
+        );
+        // SAFETY: `h` is inside the table (checked), and each live slot holds its own handle
+        // (the table maps live handles one to one onto slots), so no two new slots, in this
+        // range or another, write the same entry.
+        unsafe { *slots.0.add(h as usize) = (offset + i) as u32 };
     }
-}
-
-/// Most new slots [`gather_range`] fills in one loop over `perm` instead of one per array:
-/// arrays this short stay in cache, and one loop reads `perm` once (fewer instructions a
-/// slot, the same values).
-const ONE_LOOP_MAX: usize = 4096;
-
-/// [`gather_range`]'s copies, every array in one loop (`perm` as long as `to`).
-fn gather_in_one_loop(
-    perm: &[(u64, u32)],
-    from: &Columns<'_>,
-    to: ColumnsMut<'_>,
-    offset: usize,
-    slots: &HandleSlots,
-) {
-    let n = perm.len();
-    let (pos, vel, group) = (&mut to.pos[..n], &mut to.vel[..n], &mut to.group[..n]);
-    let (color, handle, keys) = (&mut to.color[..n], &mut to.handle[..n], &mut to.keys[..n]);
-    let fold = from.fold;
-    for (i, &(key, old)) in perm.iter().enumerate() {
-        let o = old as usize;
-        pos[i] = from.pos[o];
-        vel[i] = match fold {
-            Some(c) => from.vel[o] + c * from.force[o],
-            None => from.vel[o],
-        };
-        group[i] = from.group[o];
-        color[i] = from.color[o];
-        let h = from.handle[o];
-        handle[i] = h;
-        keys[i] = key;
-        point_handle(slots, h, offset + i);
-    }
-    if fold.is_some() {
-        to.force.fill(Vec2::ZERO);
-    } else {
-        copy_through(to.force, from.force, perm);
-    }
-}
-
-/// Points handle `h`'s table entry at new slot `slot`.
-#[inline(always)]
-fn point_handle(slots: &HandleSlots, h: u32, slot: usize) {
-    assert!(
-        (h as usize) < slots.1,
-        "handle {h} outside the handle table"
-    );
-    // SAFETY: `h` is inside the table (checked), and each live slot holds its own handle
-    // (the table maps live handles one to one onto slots), so no two new slots, in this
-    // range or another, write the same entry.
-    unsafe { *slots.0.add(h as usize) = slot as u32 };
 }
 
 /// `to[i] = from[perm[i].1]` (`to` may be shorter than `perm`: an array left empty).
@@ -434,12 +386,11 @@ mod tests {
             .collect()
     }
 
-    /// Both renumbering loops (one loop for all arrays up to `ONE_LOOP_MAX` slots, one loop
-    /// per array above) give every array, key and handle its old slot's entry, with the
-    /// pending force folded in exactly as `v + c·f` or carried over.
+    /// Renumbering gives every array, key and handle its old slot's entry, with the pending
+    /// force folded in exactly as `v + c·f` or carried over.
     #[test]
     fn renumbering_moves_every_entry_with_its_slot() {
-        for n in [0, 1, 7, 300, ONE_LOOP_MAX, ONE_LOOP_MAX + 1, 5000] {
+        for n in [0, 1, 7, 300, 5000] {
             for fold in [None, Some(0.125f32)] {
                 let (mut p, hs) = particles(n);
                 let old = (p.pos.clone(), p.vel.clone(), p.force.clone());
