@@ -256,9 +256,7 @@ impl MobileTank {
         }
         Ok(())
     }
-}
 
-impl MobileTank {
     /// After a jump of the tank by `step` along `axis` in the direction `sign` (±1): as much
     /// water as the still water beyond the leading face brings in over one step (the tank's
     /// mean density × step × side, fractions carried to the next jump) leaves through the
