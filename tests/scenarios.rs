@@ -50,6 +50,38 @@ fn every_shipped_scenario_validates_and_round_trips() {
     assert!(count >= 32, "only {count} scenario files");
 }
 
+/// Every shipped tank gait has a `_reduced` twin that differs only in its environment (the
+/// default reduced one) and description, so `shoal run` compares the two like for like.
+#[test]
+fn every_tank_gait_has_a_reduced_twin() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut twins = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        let Some(gait) = name
+            .strip_prefix("gait_")
+            .and_then(|n| n.strip_suffix("_tank.ron"))
+        else {
+            continue;
+        };
+        let tank = Scenario::load(dir.join(&name)).unwrap();
+        let reduced_name = format!("gait_{gait}_reduced.ron");
+        let mut reduced = Scenario::load(dir.join(&reduced_name))
+            .unwrap_or_else(|e| panic!("{name} has no reduced twin: {e}"));
+        assert_eq!(
+            reduced.environment,
+            EnvironmentDef::reduced_default(),
+            "{reduced_name}"
+        );
+        reduced.environment = tank.environment.clone();
+        reduced.description = tank.description.clone();
+        assert_eq!(reduced, tank, "{reduced_name} differs from {name}");
+        twins += 1;
+    }
+    // Forward, 1 Hz, anti-phase, left and right lead.
+    assert_eq!(twins, 5, "tank gaits with a reduced twin");
+}
+
 #[test]
 fn paper_sets_share_forty_starts() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
