@@ -33,7 +33,7 @@ fn var<T: std::str::FromStr>(name: &str, default: T) -> T {
 fn gait_spec(seconds: f64) -> EvaluationSpec {
     EvaluationSpec {
         encoding: Encoding::Gait(GaitEncoding::default()),
-        environment: EnvironmentDef::reduced_default(),
+        environment: Some(EnvironmentDef::reduced_default()),
         source: glam::Vec2::ZERO,
         starts: Starts::List(vec![Start {
             center: glam::Vec2::ZERO,
@@ -111,7 +111,9 @@ fn main() {
     };
     println!(
         "evaluate: {rounds} paired rounds of 2 x {seconds} s gait evaluations in {} on 2 threads",
-        spec.environment.name()
+        spec.environment
+            .as_ref()
+            .map_or("the reduced default", |e| e.name())
     );
     let (mut t_batch, mut t_bare, mut ratio, mut cpu_ratio) = (vec![], vec![], vec![], vec![]);
     let mut cpu_batch = vec![];

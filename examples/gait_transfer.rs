@@ -80,7 +80,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut specs: Vec<(String, EvaluationSpec)> = vec![("tank".into(), common::in_tank(&base))];
     for name in &cli.envs {
         let mut s = base.clone();
-        s.environment = environment(name)?;
+        s.environment = Some(environment(name)?);
         specs.push((name.clone(), s));
     }
     let mut names = cli.envs.clone();
@@ -102,7 +102,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .from_str(ron_text)
             .map_err(|err| format!("--extra {name}: {err}"))?;
         let mut s = base.clone();
-        s.environment = env;
+        s.environment = Some(env);
         specs.push((name.to_string(), s));
         names.push(name.to_string());
     }

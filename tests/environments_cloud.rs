@@ -462,8 +462,8 @@ fn cloud_work_per_step_is_independent_of_where_the_swimmer_is() {
     }
 }
 
-/// The jet swimmer with `stroke` in the mobile tank for 2.7 s (2 s of strokes): forward speed
-/// along the initial heading (m/s) and turning rate (rad/s) over the strokes.
+/// The jet swimmer with `stroke` in the mobile tank for 3.7 s (3 s of strokes, from 0.7 s):
+/// forward speed along the initial heading (m/s) and turning rate (rad/s) over the strokes.
 fn jet_in_mobile_tank(stroke: shoal_swimmers::jet::JetStroke) -> (f32, f32) {
     use shoal_swimmers::jet::{JetController, JetSwimmerDef};
     let spec = SwimmerSpec::Jet {
@@ -479,34 +479,41 @@ fn jet_in_mobile_tank(stroke: shoal_swimmers::jet::JetStroke) -> (f32, f32) {
     let (p0, h0) = (s.pose().center, s.pose().heading);
     let mut heading = h0;
     let mut last = h0;
-    for _ in 0..2000 {
+    for _ in 0..3000 {
         s.step().unwrap();
         heading += shoal_env::run::wrap_angle(s.pose().heading - last);
         last = s.pose().heading;
     }
-    let forward = (s.pose().center - p0).dot(Vec2::from_angle(h0)) / 2.0;
-    (forward, (heading - h0) / 2.0)
+    let forward = (s.pose().center - p0).dot(Vec2::from_angle(h0)) / 3.0;
+    (forward, (heading - h0) / 3.0)
 }
 
-/// The mobile tank supports the jet swimmer, which the cloud does not (the paper's reason for
-/// it): both chambers swim straight, one chamber turns it to the other side.
+/// The mobile tank, the jet's default reduced environment, swims it as a 40 m tank does (the
+/// 20 m tank is not converged for the jet): straight, and turned by either chamber, within
+/// 20 % of the 40 m tank over 0.7-3.7 s. The cloud does not support the jet (the paper's reason
+/// for the mobile tank).
 #[test]
 fn jet_swims_straight_and_turns_both_ways_in_the_mobile_tank() {
     use shoal_swimmers::jet::JetStroke;
+    // The 40 m tank over the same 0.7-3.7 s (`cloud_probe --env tank --side 40 --threads 2
+    // --swimmer jet-both --duration 3.7`, and `jet_environments` for each chamber;
+    // docs/accuracy.md §6): 4.905 m/s straight, +1.619 rad/s with the right chamber,
+    // -1.627 rad/s with the left. Band: the 20 % a reduced environment must meet for the jet.
+    let within = |got: f32, tank: f32| ((got - tank) / tank).abs() <= 0.2;
     let (v, w) = jet_in_mobile_tank(JetStroke::Both);
-    // Measured over these 2 s: 4.4 m/s at -0.01 rad/s (the continuous follow: 2.3 m/s; over
-    // 0.7-3.7 s the 20 m tank gives 2.6, the 40 m tank 4.9). Straight: less than 0.3 rad/s, a tenth of a one-chamber turn; travelling: over 1 m/s.
-    assert!(v > 1.0, "straight speed {v} m/s");
+    assert!(within(v, 4.905), "straight speed {v} m/s (40 m tank 4.905)");
+    // Straight: less than 0.3 rad/s, a fifth of a one-chamber turn.
     assert!(w.abs() < 0.3, "straight run turns at {w} rad/s");
     let (_, left) = jet_in_mobile_tank(JetStroke::RightOnly);
     let (_, right) = jet_in_mobile_tank(JetStroke::LeftOnly);
-    // Measured 1.4 rad/s for the right chamber (the continuous follow: 2.6 and -3.0); 1 rad/s
-    // is over three times the straight run's bound.
     assert!(
-        left > 1.0,
-        "right chamber turns at {left} rad/s (left is positive)"
+        within(left, 1.619),
+        "right chamber turns at {left} rad/s (left is positive; 40 m tank 1.619)"
     );
-    assert!(right < -1.0, "left chamber turns at {right} rad/s");
+    assert!(
+        within(right, -1.627),
+        "left chamber turns at {right} rad/s (40 m tank -1.627)"
+    );
 }
 
 /// Total momentum of the water per unit particle mass, kg·m/s / kg.

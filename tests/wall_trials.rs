@@ -13,10 +13,10 @@ use shoal_swimmers::StrokeShape;
 fn spec(walls: Walls, x: f32, duration: f64) -> EvaluationSpec {
     EvaluationSpec {
         encoding: Encoding::Gait(GaitEncoding::default()),
-        environment: EnvironmentDef::Tank(TankDef {
+        environment: Some(EnvironmentDef::Tank(TankDef {
             side: 6.0,
             ..TankDef::default()
-        }),
+        })),
         source: Vec2::new(100.0, 0.0),
         starts: Starts::List(vec![Start {
             center: Vec2::new(x, 0.0),
@@ -97,7 +97,7 @@ fn a_wall_contact_fails_the_genome_under_fail() {
 #[test]
 fn open_water_runs_never_touch_a_wall() {
     let mut s = spec(Walls::Fail, 0.0, 2.0);
-    s.environment = EnvironmentDef::reduced_default();
+    s.environment = Some(EnvironmentDef::reduced_default());
     let e = evaluate_swimmer(&sync_gait(), 0, &s);
     assert_eq!(e.status, Status::Ok);
     assert_eq!(e.measures[0].wall_contact_s, None);

@@ -133,10 +133,10 @@ pub fn score(swimmer: &SwimmerSpec, spec: &EvaluationSpec) -> Evaluation {
 /// has room ahead: the reference a reduced-environment fitness is checked against.
 pub fn in_tank(spec: &EvaluationSpec) -> EvaluationSpec {
     let mut tank = spec.clone();
-    tank.environment = EnvironmentDef::Tank(TankDef {
+    tank.environment = Some(EnvironmentDef::Tank(TankDef {
         side: 20.0,
         ..TankDef::default()
-    });
+    }));
     tank.starts = Starts::List(vec![Start {
         center: glam::Vec2::new(-5.0, 0.0),
         heading: 0.0,

@@ -15,7 +15,7 @@ use shoal::evolve::{
 fn forward(encoding: Encoding, fitness: Fitness, duration: f64, seed: u64) -> EvaluationSpec {
     EvaluationSpec {
         encoding,
-        environment: EnvironmentDef::reduced_default(),
+        environment: Some(EnvironmentDef::reduced_default()),
         source: glam::Vec2::ZERO,
         starts: Starts::List(vec![Start {
             center: glam::Vec2::ZERO,

@@ -17,9 +17,6 @@ use shoal_rigid::{BodyHandle, JointHandle, World};
 use shoal_swimmers::jet::{LEFT, MIDDLE, RIGHT};
 use std::time::Instant;
 
-fn default_environment() -> EnvironmentDef {
-    EnvironmentDef::reduced_default()
-}
 fn default_starts() -> Starts {
     Starts::List(vec![Start {
         center: Vec2::ZERO,
@@ -54,10 +51,12 @@ pub enum Walls {
 pub struct EvaluationSpec {
     /// How a genome becomes a swimmer.
     pub encoding: Encoding,
-    /// The water (by default the default reduced environment, `OpenWater`: measured to swim
-    /// like the 20 m tank at a fraction of its cost, docs/accuracy.md).
-    #[serde(default = "default_environment")]
-    pub environment: EnvironmentDef,
+    /// The water. `None` (the default): the default reduced environment for each decoded
+    /// swimmer ([`EnvironmentDef::reduced_default_for`]): open water, measured to swim like
+    /// the 20 m tank at a thirtieth of its cost, or for a jet the stepped mobile tank
+    /// (docs/accuracy.md §6).
+    #[serde(default)]
+    pub environment: Option<EnvironmentDef>,
     /// Gradient source, m.
     #[serde(default)]
     pub source: Vec2,
@@ -172,6 +171,7 @@ impl EvaluationSpec {
         if let Encoding::Jet(e) = &self.encoding {
             for corner in e.corners() {
                 scenario.swimmer = self.encoding.decode(&corner)?;
+                scenario.environment = self.environment_for(&scenario.swimmer);
                 scenario.validate().map_err(|err| {
                     invalid(
                         "encoding",
@@ -184,12 +184,20 @@ impl EvaluationSpec {
         Ok(())
     }
 
+    /// The environment `swimmer` is scored in: the spec's, or the default reduced environment
+    /// for it.
+    pub fn environment_for(&self, swimmer: &SwimmerSpec) -> EnvironmentDef {
+        self.environment
+            .clone()
+            .unwrap_or_else(|| EnvironmentDef::reduced_default_for(swimmer))
+    }
+
     /// The scenario of `swimmer` under this spec, with random starts drawn from `seed`: the
     /// runs an evaluation makes, runnable with `shoal run`.
     pub fn scenario(&self, swimmer: SwimmerSpec, seed: u64) -> Scenario {
         Scenario {
             description: "an evaluated genome".into(),
-            environment: self.environment.clone(),
+            environment: self.environment_for(&swimmer),
             swimmer,
             source: self.source,
             starts: self.starts.clone(),

@@ -12,7 +12,7 @@ use shoal_evolve::{
 fn spec() -> EvaluationSpec {
     EvaluationSpec {
         encoding: Encoding::Gait(GaitEncoding::default()),
-        environment: EnvironmentDef::Drag(DragDef::default()),
+        environment: Some(EnvironmentDef::Drag(DragDef::default())),
         source: Vec2::ZERO,
         starts: Starts::Random {
             count: 2,
@@ -45,7 +45,7 @@ fn every_default_encoding_validates_under_the_default_step() {
     ] {
         let spec = EvaluationSpec {
             encoding,
-            environment: EnvironmentDef::reduced_default(),
+            environment: Some(EnvironmentDef::reduced_default()),
             ..spec()
         };
         spec.validate()

@@ -10,7 +10,7 @@ use shoal_swimmers::jet::{JetController, JetSwimmerDef};
 fn spec(encoding: Encoding, environment: EnvironmentDef, duration: f64) -> EvaluationSpec {
     EvaluationSpec {
         encoding,
-        environment,
+        environment: Some(environment),
         source: Vec2::ZERO,
         starts: Starts::List(vec![Start {
             center: Vec2::new(0.5, -0.25),
@@ -136,6 +136,67 @@ fn every_corner_builds_and_runs_without_fluid() {
 #[test]
 fn every_corner_builds_and_runs_in_open_water() {
     run_corners(EnvironmentDef::reduced_default());
+}
+
+#[test]
+fn corners_build_and_run_in_the_stepped_mobile_tank() {
+    // The jet's default environment; a tank sized from the largest jets costs tens of
+    // milliseconds a step, so every 17th corner (15 of 256, the first and last among them).
+    let (s, corners) = corner_spec(EnvironmentDef::MobileTank(Default::default()));
+    for corner in corners.iter().step_by(17) {
+        let mut sim = simulation(&s, s.encoding.decode(corner).unwrap());
+        sim.run(100)
+            .unwrap_or_else(|e| panic!("corner {corner:?}: {e}"));
+        let water = sim.environment().fluid().expect("the tank's water");
+        assert!(
+            water.live_count() > 100,
+            "corner {corner:?}: the tank has its water"
+        );
+        let pose = sim.pose();
+        assert!(
+            pose.center.is_finite() && pose.heading.is_finite(),
+            "{corner:?}"
+        );
+    }
+}
+
+/// Without an environment, a spec scores jets in the stepped mobile tank (open water does not
+/// swim them like the tank, docs/accuracy.md §6) and every other swimmer in open water; a
+/// spec's own environment is used for all.
+#[test]
+fn a_spec_without_an_environment_scores_jets_in_the_stepped_mobile_tank() {
+    use shoal_env::{MobileTankDef, OpenWaterDef};
+    let jet =
+        EvaluationSpec::parse("(encoding: Jet(chambers: true), duration: 1.0)", "jet").unwrap();
+    assert_eq!(jet.environment, None);
+    let genome = jet.encoding.center();
+    let swimmer = jet.encoding.decode(&genome).unwrap();
+    assert_eq!(
+        jet.scenario(swimmer.clone(), 0).environment,
+        EnvironmentDef::MobileTank(MobileTankDef::default())
+    );
+    let gait = EvaluationSpec::parse("(encoding: Gait(), duration: 1.0)", "gait").unwrap();
+    let triangle = gait.encoding.decode(&gait.encoding.center()).unwrap();
+    assert_eq!(
+        gait.scenario(triangle, 0).environment,
+        EnvironmentDef::OpenWater(OpenWaterDef::default())
+    );
+    let drag = EvaluationSpec::parse(
+        "(encoding: Jet(), environment: Drag(density: 1.0), duration: 1.0)",
+        "jet in drag",
+    )
+    .unwrap();
+    let paper = drag.encoding.decode(&drag.encoding.center()).unwrap();
+    assert!(matches!(
+        drag.scenario(paper, 0).environment,
+        EnvironmentDef::Drag(_)
+    ));
+    // The paper's jet scores there without touching the tank's walls: the tank follows it.
+    let paper = EvaluationSpec::parse("(encoding: Jet(), duration: 1.5)", "paper's jet").unwrap();
+    let e = &evaluate_batch(&[paper.encoding.center()], &paper)[0];
+    assert_eq!(e.status, Status::Ok, "{e:?}");
+    assert_eq!(e.measures[0].wall_contact_s, None, "{:?}", e.measures[0]);
+    assert!(e.fitness.is_finite() && e.fitness > 0.0, "{e:?}");
 }
 
 #[test]

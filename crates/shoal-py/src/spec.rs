@@ -184,7 +184,10 @@ impl EvaluationSpec {
             self.inner.encoding.len(),
             self.inner.starts.count(),
             self.inner.duration,
-            self.inner.environment.name(),
+            self.inner
+                .environment
+                .as_ref()
+                .map_or("the reduced default", |e| e.name()),
             self.inner.seed
         )
     }
