@@ -155,3 +155,16 @@ def test_encoding_and_decode(drag_spec):
     forward = (p1[0] - p0[0]) * np.cos(h0) + (p1[1] - p0[1]) * np.sin(h0)
     # f32 arithmetic here against the evaluator's f32 dot product: a few ulps of 1 m.
     assert abs(forward - r.measure("forward")[0, 0]) < 1e-5
+
+
+def test_a_spec_without_an_environment_resolves_it_per_swimmer():
+    # Jets are scored in the stepped mobile tank (open water does not swim them like the tank),
+    # every other swimmer in open water; the missing environment survives JSON.
+    jet = shoal.EvaluationSpec.from_ron("(encoding: Jet(), duration: 0.1)")
+    assert "the reduced default" in repr(jet)
+    assert jet.scenario(jet.encoding.center()).environment == "mobile_tank"
+    assert shoal.EvaluationSpec.from_json(jet.to_json()) == jet
+    gait = shoal.EvaluationSpec.from_ron("(encoding: Gait(), duration: 0.1)")
+    assert gait.scenario(gait.encoding.center()).environment == "open_water"
+    drag = shoal.EvaluationSpec.from_ron("(encoding: Jet(), environment: Drag(), duration: 0.1)")
+    assert drag.scenario(drag.encoding.center()).environment == "drag"
