@@ -140,8 +140,8 @@ fn every_corner_builds_and_runs_in_open_water() {
 
 #[test]
 fn corners_build_and_run_in_the_stepped_mobile_tank() {
-    // The jet's default environment; a tank sized from the largest jets costs tens of
-    // milliseconds a step, so every 17th corner (15 of 256, the first and last among them).
+    // The jet's default environment, at every 17th corner (15 of 256, the first and last
+    // among them) to keep the test short: each tank holds thousands of particles.
     let (s, corners) = corner_spec(EnvironmentDef::MobileTank(Default::default()));
     for corner in corners.iter().step_by(17) {
         let mut sim = simulation(&s, s.encoding.decode(corner).unwrap());
