@@ -111,9 +111,7 @@ fn main() {
     };
     println!(
         "evaluate: {rounds} paired rounds of 2 x {seconds} s gait evaluations in {} on 2 threads",
-        spec.environment
-            .as_ref()
-            .map_or("the reduced default", |e| e.name())
+        spec.environment_name()
     );
     let (mut t_batch, mut t_bare, mut ratio, mut cpu_ratio) = (vec![], vec![], vec![], vec![]);
     let mut cpu_batch = vec![];

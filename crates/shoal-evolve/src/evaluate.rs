@@ -192,6 +192,13 @@ impl EvaluationSpec {
             .unwrap_or_else(|| EnvironmentDef::reduced_default_for(swimmer))
     }
 
+    /// The environment's short name, or "the reduced default" when the spec names none.
+    pub fn environment_name(&self) -> &'static str {
+        self.environment
+            .as_ref()
+            .map_or("the reduced default", |e| e.name())
+    }
+
     /// The scenario of `swimmer` under this spec, with random starts drawn from `seed`: the
     /// runs an evaluation makes, runnable with `shoal run`.
     pub fn scenario(&self, swimmer: SwimmerSpec, seed: u64) -> Scenario {

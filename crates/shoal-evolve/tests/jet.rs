@@ -172,7 +172,7 @@ fn a_spec_without_an_environment_scores_jets_in_the_stepped_mobile_tank() {
     let genome = jet.encoding.center();
     let swimmer = jet.encoding.decode(&genome).unwrap();
     assert_eq!(
-        jet.scenario(swimmer.clone(), 0).environment,
+        jet.scenario(swimmer, 0).environment,
         EnvironmentDef::MobileTank(MobileTankDef::default())
     );
     let gait = EvaluationSpec::parse("(encoding: Gait(), duration: 1.0)", "gait").unwrap();

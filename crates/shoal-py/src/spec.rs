@@ -184,10 +184,7 @@ impl EvaluationSpec {
             self.inner.encoding.len(),
             self.inner.starts.count(),
             self.inner.duration,
-            self.inner
-                .environment
-                .as_ref()
-                .map_or("the reduced default", |e| e.name()),
+            self.inner.environment_name(),
             self.inner.seed
         )
     }

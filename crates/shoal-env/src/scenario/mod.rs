@@ -64,7 +64,7 @@ impl EnvironmentDef {
     /// The default reduced environment for `swimmer`: open water for the triangular and
     /// soft-bodied swimmers; for the jet, which open water does not swim like the tank (a fifth
     /// of its straight speed in a 40 m tank, no turn with one chamber), the stepped mobile tank,
-    /// measured within 20 % of the 40 m tank straight and in both turns at about seven times
+    /// measured within 20 % of the 40 m tank straight and in both turns at about eight times
     /// open water's cost (docs/accuracy.md §6).
     pub fn reduced_default_for(swimmer: &SwimmerSpec) -> EnvironmentDef {
         match swimmer {
