@@ -14,13 +14,15 @@
 
 #[path = "evolve/common.rs"]
 mod common;
+#[path = "shared/environments.rs"]
+mod environments;
 #[path = "evolve/specs.rs"]
 mod specs;
 
 use clap::Parser;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
-use shoal::env::{EnvironmentDef, ParticleCloudDef};
+use shoal::env::EnvironmentDef;
 use shoal::evolve::{evaluate_swimmer, EvaluationSpec};
 use std::collections::HashMap;
 use std::io::Write;
@@ -55,9 +57,7 @@ struct Cli {
 
 fn environment(name: &str) -> Result<EnvironmentDef, String> {
     match name {
-        "open" => Ok(EnvironmentDef::reduced_default()),
-        "cloud" => Ok(EnvironmentDef::Cloud(ParticleCloudDef::default())),
-        "drag" => Ok(EnvironmentDef::Drag(Default::default())),
+        "open" | "cloud" | "drag" => Ok(environments::by_name(name).expect("a known name")),
         _ => Err(format!(
             "--envs: unknown environment {name:?} (open, cloud, drag)"
         )),
@@ -85,26 +85,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let mut names = cli.envs.clone();
     for e in &cli.extra {
-        let (name, ron_text) = e
-            .split_once('=')
-            .ok_or_else(|| format!("--extra {e:?}: expected NAME=RON"))?;
-        if name.is_empty() || name.contains(',') || names.iter().any(|n| n == name) {
-            return Err(
-                format!("--extra {e:?}: NAME must be new, non-empty and without commas").into(),
-            );
+        let (name, env) = environments::named(e).map_err(|err| format!("--extra {err}"))?;
+        if names.contains(&name) {
+            return Err(format!("--extra {e:?}: NAME must be new").into());
         }
-        // The scenario files' RON dialect: `OpenWater(fill: 2.6)` for a variant's struct.
-        let env: EnvironmentDef = ron::Options::default()
-            .with_default_extension(
-                ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES
-                    | ron::extensions::Extensions::IMPLICIT_SOME,
-            )
-            .from_str(ron_text)
-            .map_err(|err| format!("--extra {name}: {err}"))?;
         let mut s = base.clone();
         s.environment = Some(env);
-        specs.push((name.to_string(), s));
-        names.push(name.to_string());
+        specs.push((name.clone(), s));
+        names.push(name);
     }
     for (name, s) in &specs {
         s.validate().map_err(|e| format!("{name}: {e}"))?;

@@ -5,8 +5,8 @@ use glam::Vec2;
 use rayon::prelude::*;
 use shoal_env::TriangleControl;
 use shoal_env::{
-    run_recorded, EnvResult, EnvironmentDef, Recorder, RunSummary, Simulation, StepSettings,
-    SwimmerSpec, TankDef,
+    run_recorded, EnvResult, EnvironmentDef, Recorder, RunSummary, Sample, Simulation, Start,
+    StepSettings, SwimmerSpec, TankDef,
 };
 use shoal_swimmers::triangle::TriangleSwimmerDef;
 use shoal_swimmers::{Pacemaker, SideDrive, StrokeShape};
@@ -178,11 +178,82 @@ pub fn gait_rates(
     start_time: f64,
     csv: Option<&Path>,
 ) -> EnvResult<GaitRates> {
-    let source = Vec2::new(1.0e3, 0.0);
+    let (summary, at_start, _) = run_window(
+        spec,
+        environment,
+        settings,
+        Start {
+            center: Vec2::ZERO,
+            heading: 0.0,
+        },
+        duration,
+        start_time,
+        csv,
+    )?;
+    let active = (duration - at_start.time).max(settings.dt as f64) as f32;
+    let heading0 = Vec2::from_angle(summary.start_heading);
+    Ok(GaitRates {
+        forward_speed: (summary.final_center - at_start.pose.center).dot(heading0) / active,
+        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
+        summary,
+    })
+}
+
+/// What [`window_rates`] measures over its window.
+#[derive(Clone, Copy, Debug)]
+pub struct WindowRates {
+    /// Displacement along the heading the swimmer has at the window's start, over the window's
+    /// length, m/s.
+    pub speed: f32,
+    /// Heading change over the window's length, rad/s (left turns positive).
+    pub turning_rate: f32,
+    /// Mean live particle count over the window's samples.
+    pub particles: f64,
+    /// Wall-clock time of the whole run, s.
+    pub wall_s: f64,
+}
+
+/// `spec` from `start` (source far away) in `environment` for `duration` s, its speed along
+/// the heading it has at `from` s and its turning rate, both over `from` s to the end: the
+/// measure of docs/accuracy.md's gait tables, where the first seconds after the pacemaker's
+/// start are left out because the swimmer is still accelerating.
+pub fn window_rates(
+    spec: &SwimmerSpec,
+    environment: &EnvironmentDef,
+    settings: StepSettings,
+    start: Start,
+    duration: f64,
+    from: f64,
+) -> EnvResult<WindowRates> {
+    let (summary, at_start, particles) =
+        run_window(spec, environment, settings, start, duration, from, None)?;
+    let active = (duration - at_start.time).max(settings.dt as f64) as f32;
+    let along = Vec2::from_angle(at_start.pose.heading);
+    Ok(WindowRates {
+        speed: (summary.final_center - at_start.pose.center).dot(along) / active,
+        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
+        particles,
+        wall_s: summary.wall_s,
+    })
+}
+
+/// Runs `spec` from `start` for `duration` s, sampling every 10 ms; returns the summary, the
+/// first sample at or after `from` s and the mean particle count from there on.
+#[allow(clippy::too_many_arguments)]
+fn run_window(
+    spec: &SwimmerSpec,
+    environment: &EnvironmentDef,
+    settings: StepSettings,
+    start: Start,
+    duration: f64,
+    from: f64,
+    csv: Option<&Path>,
+) -> EnvResult<(RunSummary, Sample, f64)> {
+    let source = start.center + Vec2::new(1.0e3, 0.0);
     let mut sim = Simulation::new(
         spec,
-        Vec2::ZERO,
-        0.0,
+        start.center,
+        start.heading,
         environment.build()?,
         source,
         settings,
@@ -195,16 +266,12 @@ pub fn gait_rates(
     let steps = (duration / dt).round() as u64;
     let summary = run_recorded(&mut sim, steps, &mut recorder, |_, _| {})?;
     let samples = recorder.samples();
-    let at_start = samples
+    let first = samples
         .iter()
-        .find(|s| s.time >= start_time - 1e-9)
-        .copied()
-        .unwrap_or(samples[0]);
-    let active = (duration - at_start.time).max(dt) as f32;
-    let heading0 = Vec2::new(summary.start_heading.cos(), summary.start_heading.sin());
-    Ok(GaitRates {
-        forward_speed: (summary.final_center - at_start.pose.center).dot(heading0) / active,
-        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
-        summary,
-    })
+        .position(|s| s.time >= from - 1e-9)
+        .unwrap_or(0);
+    let window = &samples[first..];
+    let particles =
+        window.iter().map(|s| s.particles as f64).sum::<f64>() / window.len().max(1) as f64;
+    Ok((summary, samples[first], particles))
 }
