@@ -2,26 +2,65 @@
 //! 20 m tank, in CI-sized runs.
 //!
 //! The reference is the 20 m tank's figures as documented in docs/accuracy.md ("The default
-//! reduced environment"), not a tank run in the test: a 7 s run of the tank's ~22,700 particles
-//! takes minutes on two cores, the open-water run seconds. The runs are deterministic, so the
-//! documented figures are what `cloud_probe --env tank` prints today. Each band is the one the
-//! environment is measured to meet, stated beside the target it is compared with.
+//! reduced environment"), not a tank run in the test: the tank's runs below take minutes on two
+//! cores, open water's seconds. The runs are deterministic, so the documented figures are what
+//! `gait_ensemble --env tank` prints today. A gait's speed differs from start to start by a
+//! few per cent in either environment (its standard deviation over random headings: the tank's
+//! synchronous gait 0.05 m/s, 4 %), so the gaits are compared as the mean over the same eight
+//! seeded starts, not from one start. Each band is the target it is compared with, except where
+//! a test says otherwise.
 
 use glam::Vec2;
+use rayon::prelude::*;
+use shoal::experiments::window_rates;
 use shoal::swimmers::{Chemotaxis, StrokeShape};
 use shoal_env::run::wrap_angle;
-use shoal_env::{EnvironmentDef, Simulation, StepSettings, SwimmerSpec};
+use shoal_env::{EnvironmentDef, Simulation, Starts, StepSettings, SwimmerSpec};
 
 const FRAC_PI_2: f32 = std::f32::consts::FRAC_PI_2;
+const PI: f32 = std::f32::consts::PI;
 
-/// 20 m tank, synchronous 14.32 Hz gait: speed along the heading over 2–7 s, m/s.
-const TANK_SYNC_SPEED: f32 = 1.38;
-/// 20 m tank, 90° right-lead gait: turning rate over 2–7 s, rad/s.
-const TANK_RIGHT_LEAD_TURN: f32 = 3.017;
-/// 20 m tank, 90° left-lead gait: turning rate over 2–7 s, rad/s.
-const TANK_LEFT_LEAD_TURN: f32 = -3.22;
+// The 20 m tank over the sixteen starts of `ensemble`: means of the speed along the heading at
+// 2 s and of the turning rate over 2–7 s (`cargo run --release --example gait_ensemble --
+// --env tank --starts 16 --seed 2`, docs/accuracy.md). Open water's settings were chosen on
+// other starts (seed 1), so these test it on starts it was not tuned on.
+/// Synchronous 14.32 Hz gait, speed, m/s.
+const TANK_SYNC_SPEED: f32 = 1.170;
+/// 90° right lead, turning rate, rad/s.
+const TANK_RIGHT_LEAD_TURN: f32 = 2.910;
+/// 90° left lead, turning rate, rad/s.
+const TANK_LEFT_LEAD_TURN: f32 = -3.108;
+/// Anti-phase sides, speed (backwards), m/s.
+const TANK_ANTI_PHASE_SPEED: f32 = -0.780;
 
-/// Speed along the heading at `from` s and turning rate, both over `from`..`to` s.
+/// The mean speed (m/s) and turning rate (rad/s) of `spec` in the default reduced environment
+/// over sixteen seeded starts (centres in a 1 m square about the origin, headings uniform),
+/// measured as the tank's references are: along the heading at 2 s, over 2–7 s.
+fn ensemble(spec: &SwimmerSpec) -> (f32, f32) {
+    let starts = Starts::Random {
+        count: 16,
+        side: 1.0,
+        offset: Vec2::ZERO,
+        heading: None,
+    }
+    .generate(Vec2::ZERO, 2);
+    let env = EnvironmentDef::reduced_default();
+    let rates: Vec<(f32, f32)> = starts
+        .par_iter()
+        .map(|&start| {
+            let r = window_rates(spec, &env, StepSettings::default(), start, 7.0, 2.0).unwrap();
+            (r.speed, r.turning_rate)
+        })
+        .collect();
+    let n = rates.len() as f32;
+    (
+        rates.iter().map(|r| r.0).sum::<f32>() / n,
+        rates.iter().map(|r| r.1).sum::<f32>() / n,
+    )
+}
+
+/// Speed along the heading at `from` s and turning rate, both over `from`..`to` s, from the
+/// origin heading +x.
 fn rates(spec: &SwimmerSpec, from: f64, to: f64) -> (f32, f32) {
     let settings = StepSettings::default();
     let env = EnvironmentDef::reduced_default().build().unwrap();
@@ -52,30 +91,29 @@ fn gait(phase_left: f32, phase_right: f32, angular_frequency: f32) -> SwimmerSpe
     )
 }
 
+/// `value`'s gap to `reference`, relative to it.
 fn relative_gap(value: f32, reference: f32) -> f32 {
     (value - reference).abs() / reference.abs()
 }
 
-/// Synchronous strokes travel at the tank's speed within 10 % (the target; measured: 1.275 m/s,
-/// −7.5 %, docs/accuracy.md).
+/// Synchronous strokes travel at the tank's speed within 10 % (the target), and straight.
 #[test]
 fn sync_gait_speed_is_near_the_tanks() {
-    let (speed, turn) = rates(&gait(0.0, 0.0, 90.0), 2.0, 7.0);
+    let (speed, turn) = ensemble(&gait(0.0, 0.0, 90.0));
     println!("sync gait: {speed:.3} m/s, {turn:.3} rad/s (tank {TANK_SYNC_SPEED} m/s)");
     assert!(
         relative_gap(speed, TANK_SYNC_SPEED) < 0.10,
         "speed {speed} m/s against the tank's {TANK_SYNC_SPEED}"
     );
-    // Straight: the tank's drift over the window is 0.01 rad/s.
-    assert!(turn.abs() < 0.1, "sync gait turns at {turn} rad/s");
+    // Straight: the tank's mean drift over the window is 0.01 rad/s, a start's up to 0.1.
+    assert!(turn.abs() < 0.05, "sync gait turns at {turn} rad/s");
 }
 
-/// 90° leads turn both ways within 10 % of the tank's rate (the target; measured +9.0 % and
-/// +7.4 %).
+/// 90° leads turn both ways within 10 % of the tank's rate (the target).
 #[test]
 fn lead_gaits_turn_at_the_tanks_rate_both_ways() {
-    let (_, right) = rates(&gait(0.0, FRAC_PI_2, 90.0), 2.0, 7.0);
-    let (_, left) = rates(&gait(FRAC_PI_2, 0.0, 90.0), 2.0, 7.0);
+    let (_, right) = ensemble(&gait(0.0, FRAC_PI_2, 90.0));
+    let (_, left) = ensemble(&gait(FRAC_PI_2, 0.0, 90.0));
     println!("right lead {right:.3} rad/s, left lead {left:.3} rad/s (tank {TANK_RIGHT_LEAD_TURN}, {TANK_LEFT_LEAD_TURN})");
     assert!(
         relative_gap(right, TANK_RIGHT_LEAD_TURN) < 0.10,
@@ -84,6 +122,20 @@ fn lead_gaits_turn_at_the_tanks_rate_both_ways() {
     assert!(
         relative_gap(left, TANK_LEFT_LEAD_TURN) < 0.10,
         "left lead {left} rad/s against the tank's {TANK_LEFT_LEAD_TURN}"
+    );
+}
+
+/// Sides in anti-phase swim backwards, as in the tank. The target is 15 % of its speed; on
+/// these starts open water backs 18 % slower (docs/accuracy.md; on the starts its settings were
+/// chosen on, 10 %), so the band asserted is 25 %: what it guards is the sign and size of the
+/// back, which a two-site ring gets wrong (it swims forwards).
+#[test]
+fn anti_phase_gait_backs_near_the_tanks_speed() {
+    let (speed, _) = ensemble(&gait(0.0, PI, 90.0));
+    println!("anti-phase gait: {speed:.3} m/s (tank {TANK_ANTI_PHASE_SPEED} m/s)");
+    assert!(
+        relative_gap(speed, TANK_ANTI_PHASE_SPEED) < 0.25,
+        "anti-phase {speed} m/s against the tank's {TANK_ANTI_PHASE_SPEED}"
     );
 }
 
@@ -97,10 +149,10 @@ fn slow_strokes_do_not_travel() {
 }
 
 /// Swimmer C flees the source. In the paper's cloud the water it drags along pushes it to
-/// 4–6 m/s and still accelerating; in open water it levels off (measured: 1.96, 1.98, 2.00, 2.03, 2.10, 2.12 m/s over
-/// 8–10 … 18–20 s). Asserted: over 15–20 s no faster than over 10–15 s plus 10 % (a
-/// steady swimmer's stroke-to-stroke spread is a few per cent), and below 3 m/s, under the
-/// cloud's runaway.
+/// 4–6 m/s and still accelerating; in open water it levels off (measured: 1.607 m/s over
+/// 10–15 s, 1.600 m/s over 15–20 s). Asserted: over 15–20 s no faster than over 10–15 s plus
+/// 10 % (a steady swimmer's stroke-to-stroke spread is a few per cent), and below 3 m/s, under
+/// the cloud's runaway.
 #[test]
 fn swimmer_c_does_not_run_away() {
     let settings = StepSettings::default();

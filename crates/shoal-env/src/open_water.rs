@@ -4,7 +4,7 @@
 //! What it stands for. The swimmer feels water within about a body length of its faces
 //! (docs/model.md §2); beyond that the tank's water is at rest and at its rest fill. The patch
 //! keeps the first and replaces the second by its boundary:
-//! - the **ring**: a band one contact range wide just outside the patch, of particles held at
+//! - the **ring**: a band at least one contact range wide (whole sites) just outside the patch, of particles held at
 //!   the sites of a lattice fixed in the world, at the number density of the tank's water (two
 //!   groups at liquidfun's stride: `2 / stride²`). Liquidfun's weight-to-pressure rule sees them
 //!   as water, so water at the patch's edge has the weight, and so the pressure, it has inside
@@ -43,22 +43,26 @@ pub struct OpenWaterDef {
     /// water at the patch's edge sees a full neighbourhood).
     pub ring_diameters: f32,
     /// Number density of the ring and the initial water, in particles per liquidfun lattice
-    /// cell (`stride²`). The tank's two overlapping groups are 2; 2.2 makes up for the water
-    /// the compliant ring lets spread (docs/accuracy.md, "The default reduced environment").
+    /// cell (`stride²`). The tank's two overlapping groups are 2; more makes up for the water
+    /// the compliant ring lets spread. It also sets the ring's width in sites,
+    /// `ceil(ring_diameters · diameter / spacing)` with `spacing = stride / √fill`: up to 2.2 the
+    /// ring is two sites (0.25 m) wide and the anti-phase gait swims forwards, from 2.25 three
+    /// (0.36 m) and it backs as in the tank (docs/accuracy.md, "The default reduced
+    /// environment").
     pub fill: f32,
     /// Time over which a ring particle is brought back to its site, s (0: within the step,
     /// a rigid anchor; longer holds it compliantly, so it yields to the flow like water).
-    /// Measured with the synchronous gait (docs/accuracy.md): rigid, the ring half a body length
-    /// from the faces blocks the flow around the swimmer (0.63 m/s against the tank's 1.38);
-    /// 0.02–0.05 s lets it swim at 0.93–1.10 m/s; 0.15 s lets the water leak away (0.18 m/s).
+    /// Rigid, the ring half a body length from the faces blocks the flow around the swimmer;
+    /// 0.15 s lets the water leak away. Between, the gaits' agreement with the tank is best at
+    /// 0.025–0.03 s (docs/accuracy.md).
     pub ring_hold_time: f32,
     /// How far, m, the swimmer's centre may move from the patch's centre along an axis before
     /// the patch moves by whole sites to catch up (hysteresis, so the stroke's wobble does not
     /// move the ring back and forth; at least half a site). The swimmer runs this far ahead of
-    /// the patch's centre, closer to the leading ring, and the forward gait is sensitive to
-    /// it: 1.57, 1.55, 1.28 and 1.10 m/s at 0.1, 0.125, 0.15 and 0.2 m (tank: 1.38). 0.15 is
-    /// the value that brings the synchronous gait within 10 % of the tank's; the turns, Swimmer
-    /// C and the jet were measured after it was chosen (docs/accuracy.md).
+    /// the patch's centre, closer to the leading ring, so the forward gait depends on it.
+    /// The default (0.1 m), with `fill` 2.4 and `ring_hold_time` 0.025 s, was chosen from a scan
+    /// over sixteen random starts for the synchronous, lead and anti-phase gaits' agreement with
+    /// the tank, and checked on sixteen others (docs/accuracy.md).
     pub follow_slack: f32,
     /// Relaxation rate, 1/s, of free water's velocity towards rest in the band of width
     /// `sponge_width` inside the ring (0: none).
@@ -79,9 +83,9 @@ impl Default for OpenWaterDef {
             side: None,
             reach_body_lengths: 0.25,
             ring_diameters: 1.0,
-            fill: 2.2,
-            ring_hold_time: 0.03,
-            follow_slack: 0.15,
+            fill: 2.4,
+            ring_hold_time: 0.025,
+            follow_slack: 0.1,
             sponge_rate: 0.0,
             sponge_width: 0.3,
             water_color: 0,
