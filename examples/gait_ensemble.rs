@@ -20,6 +20,8 @@
 
 #[path = "shared/environments.rs"]
 mod environments;
+#[path = "shared/results.rs"]
+mod results;
 
 use clap::Parser;
 use rayon::prelude::*;
@@ -30,7 +32,6 @@ use std::collections::HashMap;
 use std::f32::consts::{FRAC_PI_2, PI, TAU};
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 #[derive(Parser)]
 struct Cli {
@@ -184,19 +185,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    let new_file = !path.exists();
-    let file = Mutex::new(
-        std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)?,
-    );
-    if new_file {
-        writeln!(
-            file.lock().unwrap(),
-            "window,environment,definition,gait,start,x,y,heading,speed,turning_rate,particles,wall_s,status"
-        )?;
-    }
+    let file = results::open_appending(
+        &path,
+        "window,environment,definition,gait,start,x,y,heading,speed,turning_rate,particles,wall_s,status",
+    )?;
     // The reference (usually the tank, the longest) first, so its runs never wait at the end.
     let jobs: Vec<(usize, usize, usize)> = (0..envs.len())
         .flat_map(|e| (0..gaits.len()).flat_map(move |g| (0..cli.starts).map(move |i| (e, g, i))))

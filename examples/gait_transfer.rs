@@ -16,6 +16,8 @@
 mod common;
 #[path = "shared/environments.rs"]
 mod environments;
+#[path = "shared/results.rs"]
+mod results;
 #[path = "evolve/specs.rs"]
 mod specs;
 
@@ -27,7 +29,6 @@ use shoal::evolve::{evaluate_swimmer, EvaluationSpec};
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 #[derive(Parser)]
 struct Cli {
@@ -118,21 +119,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    let new_file = !path.exists();
-    let file = Mutex::new(
-        std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)?,
-    );
-    if new_file {
-        let names: Vec<_> = genes.iter().map(|g| g.name.clone()).collect();
-        writeln!(
-            file.lock().unwrap(),
-            "run,gait,environment,speed,status,{}",
-            names.join(",")
-        )?;
-    }
+    let gene_names: Vec<_> = genes.iter().map(|g| g.name.clone()).collect();
+    let file = results::open_appending(
+        &path,
+        &format!("run,gait,environment,speed,status,{}", gene_names.join(",")),
+    )?;
     // The tank's evaluations first: they are the longest.
     let jobs: Vec<(usize, usize)> = (0..specs.len())
         .flat_map(|e| (0..cli.gaits).map(move |g| (e, g)))
