@@ -160,6 +160,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .unwrap_or_default()
             .replace([',', '\n'], ";")
     };
+    let identities: Vec<String> = envs.iter().map(|(_, e)| identity(e)).collect();
     std::fs::create_dir_all(&cli.out)?;
     let path = cli.out.join("results.csv");
     let mut done: HashMap<(String, String, usize), Row> = HashMap::new();
@@ -169,10 +170,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if f.len() < 13 || f[0] != window {
                 continue;
             }
-            let Some((name, _)) = envs.iter().find(|(n, e)| *n == f[1] && identity(e) == f[2])
+            let Some(e) = (0..envs.len()).find(|&e| envs[e].0 == f[1] && identities[e] == f[2])
             else {
                 continue;
             };
+            let name = &envs[e].0;
             let num = |i: usize| f[i].parse::<f64>().unwrap_or(f64::NAN);
             if let Ok(i) = f[4].parse::<usize>() {
                 let row = Row {
@@ -242,7 +244,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let _ = writeln!(
                     f,
                     "{window},{env_name},{},{gait_name},{i},{},{},{},{},{},{},{},{status}",
-                    identity(env),
+                    identities[e],
                     start.center.x,
                     start.center.y,
                     start.heading,

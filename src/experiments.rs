@@ -190,11 +190,16 @@ pub fn gait_rates(
         start_time,
         csv,
     )?;
-    let active = (duration - at_start.time).max(settings.dt as f64) as f32;
-    let heading0 = Vec2::from_angle(summary.start_heading);
+    let (forward_speed, turning_rate) = rates(
+        &summary,
+        &at_start,
+        summary.start_heading,
+        duration,
+        settings,
+    );
     Ok(GaitRates {
-        forward_speed: (summary.final_center - at_start.pose.center).dot(heading0) / active,
-        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
+        forward_speed,
+        turning_rate,
         summary,
     })
 }
@@ -227,11 +232,16 @@ pub fn window_rates(
 ) -> EnvResult<WindowRates> {
     let (summary, at_start, particles) =
         run_window(spec, environment, settings, start, duration, from, None)?;
-    let active = (duration - at_start.time).max(settings.dt as f64) as f32;
-    let along = Vec2::from_angle(at_start.pose.heading);
+    let (speed, turning_rate) = rates(
+        &summary,
+        &at_start,
+        at_start.pose.heading,
+        duration,
+        settings,
+    );
     Ok(WindowRates {
-        speed: (summary.final_center - at_start.pose.center).dot(along) / active,
-        turning_rate: (summary.final_heading - at_start.pose.heading) / active,
+        speed,
+        turning_rate,
         particles,
         wall_s: summary.wall_s,
     })
@@ -274,4 +284,20 @@ fn run_window(
     let particles =
         window.iter().map(|s| s.particles as f64).sum::<f64>() / window.len().max(1) as f64;
     Ok((summary, samples[first], particles))
+}
+
+/// Speed along `heading` (rad) and turning rate from `at_start` to the run's end, m/s and rad/s.
+fn rates(
+    summary: &RunSummary,
+    at_start: &Sample,
+    heading: f32,
+    duration: f64,
+    settings: StepSettings,
+) -> (f32, f32) {
+    let active = (duration - at_start.time).max(settings.dt as f64) as f32;
+    let along = Vec2::from_angle(heading);
+    (
+        (summary.final_center - at_start.pose.center).dot(along) / active,
+        (summary.final_heading - at_start.pose.heading) / active,
+    )
 }

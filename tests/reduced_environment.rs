@@ -6,7 +6,7 @@
 //! cores, open water's seconds. The runs are deterministic, so the documented figures are what
 //! `gait_ensemble --env tank` prints today. A gait's speed differs from start to start by a
 //! few per cent in either environment (its standard deviation over random headings: the tank's
-//! synchronous gait 0.05 m/s, 4 %), so the gaits are compared as the mean over the same eight
+//! synchronous gait 0.05 m/s, 4 %), so the gaits are compared as the mean over the same sixteen
 //! seeded starts, not from one start. Each band is the target it is compared with, except where
 //! a test says otherwise.
 
@@ -14,8 +14,7 @@ use glam::Vec2;
 use rayon::prelude::*;
 use shoal::experiments::window_rates;
 use shoal::swimmers::{Chemotaxis, StrokeShape};
-use shoal_env::run::wrap_angle;
-use shoal_env::{EnvironmentDef, Simulation, Starts, StepSettings, SwimmerSpec};
+use shoal_env::{EnvironmentDef, Simulation, Start, Starts, StepSettings, SwimmerSpec};
 
 const FRAC_PI_2: f32 = std::f32::consts::FRAC_PI_2;
 const PI: f32 = std::f32::consts::PI;
@@ -57,29 +56,6 @@ fn ensemble(spec: &SwimmerSpec) -> (f32, f32) {
         rates.iter().map(|r| r.0).sum::<f32>() / n,
         rates.iter().map(|r| r.1).sum::<f32>() / n,
     )
-}
-
-/// Speed along the heading at `from` s and turning rate, both over `from`..`to` s, from the
-/// origin heading +x.
-fn rates(spec: &SwimmerSpec, from: f64, to: f64) -> (f32, f32) {
-    let settings = StepSettings::default();
-    let env = EnvironmentDef::reduced_default().build().unwrap();
-    let mut sim =
-        Simulation::new(spec, Vec2::ZERO, 0.0, env, Vec2::new(1.0e3, 0.0), settings).unwrap();
-    let dt = settings.dt as f64;
-    let (first, last) = ((from / dt).round() as u64, (to / dt).round() as u64);
-    sim.run(first).unwrap();
-    let (p0, h0) = (sim.pose().center, sim.pose().heading);
-    let (mut heading, mut previous) = (h0, h0);
-    for _ in first..last {
-        sim.step().unwrap();
-        let h = sim.pose().heading;
-        heading += wrap_angle(h - previous);
-        previous = h;
-    }
-    let span = (to - from) as f32;
-    let along = (sim.pose().center - p0).dot(Vec2::from_angle(h0));
-    (along / span, (heading - h0) / span)
 }
 
 fn gait(phase_left: f32, phase_right: f32, angular_frequency: f32) -> SwimmerSpec {
@@ -143,7 +119,15 @@ fn anti_phase_gait_backs_near_the_tanks_speed() {
 /// (−0.01 m/s there; 0.1 m/s is a tenth of the fast gait's speed).
 #[test]
 fn slow_strokes_do_not_travel() {
-    let (speed, _) = rates(&gait(0.0, 0.0, std::f32::consts::TAU), 2.0, 5.0);
+    let origin = Start {
+        center: Vec2::ZERO,
+        heading: 0.0,
+    };
+    let env = EnvironmentDef::reduced_default();
+    let slow = gait(0.0, 0.0, std::f32::consts::TAU);
+    let speed = window_rates(&slow, &env, StepSettings::default(), origin, 5.0, 2.0)
+        .unwrap()
+        .speed;
     println!("1 Hz gait: {speed:.3} m/s");
     assert!(speed.abs() < 0.1, "1 Hz gait travels at {speed} m/s");
 }
