@@ -18,8 +18,6 @@ import pickle  # noqa: E402
 import signal  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
-import threading  # noqa: E402
-import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -113,9 +111,12 @@ def test_local_ray_gives_the_results_of_evaluate(local_ray):
     g[4, 1] = np.nan  # an invalid genome: flagged, the generation goes on
     seeds = rng.integers(0, 2**63, size=11, dtype=np.uint64)
     plain = shoal.evaluate(g, spec, seeds=seeds)
-    with RayEvaluator(actors=2, chunks_per_actor=3) as ev:
+    seen = []
+    with RayEvaluator(actors=2, chunks_per_actor=3, on_chunk=lambda d, t: seen.append((d, t))) as ev:
         r = ev.evaluate(g, spec, seeds=seeds)
         assert ev.stats["chunks"] == 6 and ev.stats["reruns"] == 0
+        assert seen == [(k, 6) for k in range(1, 7)]
+        ev.on_chunk = None
         same(r, plain)
         assert r.failed[4] and "finite" in r.reasons[4] and r.fitness[4] == shoal.FAILED_FITNESS
         # The spec's own seed for every genome, as shoal.evaluate without seeds.
@@ -145,32 +146,28 @@ def test_a_worker_killed_mid_generation_loses_nothing(cluster, tmp_path):
     killed = []
     stats = []
 
-    def kill_soon():
-        time.sleep(0.3)  # well inside a generation of about a second
-        pids = _alive_worker_pids()
-        assert len(pids) == 2, pids
-        os.kill(pids[0], signal.SIGKILL)
-        killed.append(pids[0])
-
-    threads = []
-
-    def on_generation(k):
-        if k == 1:
-            t = threading.Thread(target=kill_soon)
-            t.start()
-            threads.append(t)
-
     with RayEvaluator(actors=2, chunks_per_actor=3) as ev:
         assert ev.stats == {}
 
         def evaluator(g, spec, seeds=None):
+            ev.on_chunk = None
+            if len(stats) == 1:  # generation 1
+                pids = _alive_worker_pids()
+                assert len(pids) == 2, pids
+
+                # When its first chunk is back, both actors still hold chunks of this generation
+                # (the queue refills them before on_chunk is called): kill one of them then.
+                def kill(done, total):
+                    if not killed:
+                        os.kill(pids[0], signal.SIGKILL)
+                        killed.append(pids[0])
+
+                ev.on_chunk = kill
             r = ev.evaluate(g, spec, seeds=seeds)
             stats.append(dict(ev.stats))
             return r
 
-        got = ev_mod.evolve(run, str(tmp_path / "ray"), evaluator, log=lambda s: None, on_generation=on_generation)
-        for t in threads:
-            t.join()
+        got = ev_mod.evolve(run, str(tmp_path / "ray"), evaluator, log=lambda s: None)
         assert killed, "no worker was killed"
         # The chunk(s) of the killed process were re-run, in that generation only.
         assert stats[1]["reruns"] >= 1, stats
@@ -238,10 +235,19 @@ def test_a_node_removed_mid_generation_loses_nothing(cluster, tmp_path):
         nodes = {ray.get(a.ping.remote())["node_id"] for a in ev.actors}
         assert len(nodes) == 2, "the actors should be on both nodes"
         second = [n for n in cluster.list_all_nodes() if n is not cluster.head_node][0]
-        t = threading.Timer(0.4, lambda: cluster.remove_node(second))
-        t.start()
+        removed = []
+
+        # When the first chunk is back, both nodes' actors still hold chunks (the queue refills
+        # them before on_chunk is called): the second node stops then.
+        def remove(done, total):
+            if not removed:
+                cluster.remove_node(second)
+                removed.append(second)
+
+        ev.on_chunk = remove
         r = ev.evaluate(g, spec)
-        t.join()
+        ev.on_chunk = None
+        assert removed
         assert ev.stats["reruns"] >= 1, ev.stats
         same(r, plain)
         # One actor left (the other waits for a node): the next batch still completes.

@@ -29,7 +29,7 @@ import math
 import os
 import time
 from collections import OrderedDict, deque
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -143,6 +143,9 @@ class RayEvaluator:
         resources: extra Ray actor options (e.g. ``{"memory": ...}``).
         startup_timeout: seconds to wait for every actor to start (a cluster without the CPUs
             asked for would otherwise wait for ever); ``TimeoutError`` past it.
+        on_chunk: called on the driver as ``on_chunk(done, total)`` each time a chunk of the
+            current call comes back (for a progress bar over a long generation); the chunks
+            still to run are already sent when it is called. Settable later as ``ev.on_chunk``.
 
     ``evaluate(genomes, spec, threads=None, seeds=None)``: as ``shoal.evaluate``; ``threads`` is
     accepted for the same call and ignored (each actor uses its ``cpus_per_actor``).
@@ -158,6 +161,7 @@ class RayEvaluator:
         max_restarts: int = -1,
         resources: Optional[Dict[str, Any]] = None,
         startup_timeout: float = 300.0,
+        on_chunk: Optional[Callable[[int, int], None]] = None,
     ) -> None:
         import ray  # an ImportError names the missing package: pip install ray
 
@@ -180,6 +184,7 @@ class RayEvaluator:
             cpus = int(ray.cluster_resources().get("CPU", 1))
             actors = max(1, cpus // cpus_per_actor)
         self.cpus_per_actor = int(cpus_per_actor)
+        self.on_chunk = on_chunk
         self.chunks_per_actor = int(chunks_per_actor)
         opts = dict(num_cpus=self.cpus_per_actor, max_restarts=max_restarts, max_task_retries=0)
         opts.update(resources or {})
@@ -307,6 +312,8 @@ class RayEvaluator:
                 done[c] = _failed_results(b - a, spec.start_count, s, f"worker error: {e.cause!r}")
                 chunk_failures += 1
             submit()
+            if c in done and self.on_chunk is not None:
+                self.on_chunk(len(done), len(bounds))
         t_gather = time.perf_counter()
         out = concat_results([done[c] for c in range(len(bounds))])
         self.stats = {
