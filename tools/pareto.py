@@ -7,13 +7,16 @@ computed as the sweep computes them (lower cost and lower error are better).
 
 BASE gives the rows and their numbers; each UPDATE replaces, in the rows with the same
 configuration label, the COLUMNS named (comma-separated: `cost`, `gaits`, `b`; all three if
-none are named). Rows an update does not hold keep their values. A file may hold more than one
+none are named). Rows an update does not hold keep their values. A row whose cost several
+updates give gets the median of their costs (single timings of the cheap rows drift by 20 %
+from call to call: time them in a few calls and pass every one). A file may hold more than one
 table: `FILE@N` reads the N-th with the sweep's header (default the first).
 
 Use it when a sweep's configurations were measured in more than one call, e.g. the B sets of
 some rows kept from an earlier call while the others were rerun and every cost re-timed.
 """
 
+import statistics
 import sys
 
 HEADER = "| # | sweep | configuration | cost (s/s) |"
@@ -71,6 +74,7 @@ def main(argv):
         sys.exit(__doc__)
     rows = table(argv[1])
     by_label = {r[2]: r for r in rows}
+    costs = {}
     for arg in argv[2:]:
         path, _, cols = arg.partition(":")
         names = cols.split(",") if cols else list(COLUMNS)
@@ -84,8 +88,12 @@ def main(argv):
             for n in names:
                 for c in COLUMNS[n]:
                     r[c] = u[c]
+            if "cost" in names and number(u[3]) is not None:
+                costs.setdefault(u[2], []).append(number(u[3]))
             if u[10] != "ok" or r[10] != "ok":
                 r[10] = u[10] if u[10] != "ok" else r[10]
+    for label, cs in costs.items():
+        by_label[label][3] = f"{statistics.median(cs):.3f}"
     print(HEADER + " forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |")
     print("|---" * 11 + "|")
     for r in rows:
