@@ -48,12 +48,12 @@ def main():
         if math.dist(sa["center"], sb["center"]) > 1e-4 or abs(sa["heading"] - sb["heading"]) > 1e-4:
             sys.exit(f"run {i}: the two sets start it differently")
     print(f"{len(both)} starts in both sets")
-    for name, s in (("A", a), ("B", b)):
+    for name, folder, s in (("A", args.a, a), ("B", args.b, b)):
         fin = [s[i]["summary"]["final_distance_to_source"] for i in both]
         near = sum(s[i]["summary"]["min_distance_to_source"] <= args.within for i in both)
         end = sum(d <= args.within for d in fin)
         print(
-            f"set {name} ({os.path.basename(os.path.normpath(args.a if name == 'A' else args.b))}): "
+            f"set {name} ({os.path.basename(os.path.normpath(folder))}): "
             f"within {args.within} m {near}/{len(both)}, at the end {end}/{len(both)}, "
             f"final distance median {statistics.median(fin):.2f} m, largest {max(fin):.2f} m"
         )

@@ -90,8 +90,8 @@ def main(argv):
                     r[c] = u[c]
             if "cost" in names and number(u[3]) is not None:
                 costs.setdefault(u[2], []).append(number(u[3]))
-            if u[10] != "ok" or r[10] != "ok":
-                r[10] = u[10] if u[10] != "ok" else r[10]
+            if u[10] != "ok":
+                r[10] = u[10]
     for label, cs in costs.items():
         by_label[label][3] = f"{statistics.median(cs):.3f}"
     print(HEADER + " forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |")
