@@ -285,7 +285,7 @@ pub(crate) fn keys_in_box(
         let base = ((row + FIELD_BIAS) as u64) << 32;
         let lo_key = base | (x_lo as u64 & 0xffff_ffff);
         let hi_key = base | (x_hi as u64 & 0xffff_ffff);
-        start += keys[start..].partition_point(|&k| k < lo_key);
+        start = first_at_or_after(keys, start, lo_key);
         let mut i = start;
         while i < keys.len() && keys[i] <= hi_key {
             f(i);
@@ -293,6 +293,25 @@ pub(crate) fn keys_in_box(
         }
         start = i;
     }
+}
+
+/// The first index from `start` on whose key is at least `key` (`keys` sorted), galloping
+/// from `start`: a box's next row begins a row's length on, and a search over all the keys
+/// left would miss the cache at every probe (a tank wall's box spans two hundred rows).
+#[inline]
+fn first_at_or_after(keys: &[u64], start: usize, key: u64) -> usize {
+    let n = keys.len();
+    if start >= n || keys[start] >= key {
+        return start;
+    }
+    // `keys[lo] < key` throughout; `hi` is past the answer.
+    let (mut lo, mut step) = (start, 1);
+    while lo + step < n && keys[lo + step] < key {
+        lo += step;
+        step *= 2;
+    }
+    let hi = (lo + step).min(n);
+    lo + 1 + keys[lo + 1..hi].partition_point(|&k| k < key)
 }
 
 /// Sorts unique `(key, slot)` pairs (any sort gives the same order): in parallel unless the
@@ -494,6 +513,24 @@ mod tests {
             let starts: Vec<u32> = (8..len as u32).step_by(8).collect();
             merge_sorted_runs(&mut merged, &starts, &mut Vec::new());
             assert_eq!(merged, expected, "merged, len {len}");
+        }
+    }
+
+    #[test]
+    fn galloping_lower_bound_matches_a_binary_search() {
+        // Runs of equal keys and gaps, every start, keys below, inside, between and past them.
+        let keys: Vec<u64> = (0..300u64).map(|i| (i / 3) * 5 + (i % 7) / 5).collect();
+        let mut sorted = keys.clone();
+        sorted.sort_unstable();
+        for start in 0..=sorted.len() {
+            for key in 0..=510u64 {
+                let expected = start + sorted[start..].partition_point(|&k| k < key);
+                assert_eq!(
+                    first_at_or_after(&sorted, start, key),
+                    expected,
+                    "start {start}, key {key}"
+                );
+            }
         }
     }
 
