@@ -102,10 +102,10 @@ fn lead_gaits_turn_at_the_tanks_rate_both_ways() {
 }
 
 /// Sides in anti-phase swim backwards, as in the tank. The target is 15 % of its speed; on
-/// these starts open water backs 18 % slower (docs/accuracy.md; on seed 3's starts 8 %, over
-/// the 32 of both 13.5 %; on the starts its settings were chosen on, 10 %), so the band asserted
-/// is 25 %: what it guards is the sign and size of the back, which a two-site ring gets wrong
-/// (it swims forwards).
+/// these starts open water backs 18 % slower (docs/accuracy.md; over 64 starts of seeds 2–5
+/// 7.6 ± 3.5 %, sets of sixteen from 18 % slow to 5 % fast; on the starts its settings were
+/// chosen on, 10 %), so the band asserted on these sixteen is 25 %: what it guards is the sign
+/// and size of the back, which a two-site ring gets wrong (it swims forwards).
 #[test]
 fn anti_phase_gait_backs_near_the_tanks_speed() {
     let (speed, _) = ensemble(&gait(0.0, PI, 90.0));
