@@ -56,12 +56,41 @@ pub enum RunnerError {
     },
 }
 
+/// The failed runs grouped by their error, each error once with the runs it stopped (a setting
+/// every run shares fails them all alike: forty copies of one message say less than one).
 fn describe(failed: &[(usize, String)]) -> String {
-    failed
+    let mut groups: Vec<(&str, Vec<usize>)> = Vec::new();
+    for (i, e) in failed {
+        match groups.iter_mut().find(|(g, _)| *g == e.as_str()) {
+            Some((_, runs)) => runs.push(*i),
+            None => groups.push((e, vec![*i])),
+        }
+    }
+    groups
         .iter()
-        .map(|(i, e)| format!("run {i:03}: {e}"))
+        .map(|(e, runs)| format!("{}: {e}", name_runs(runs)))
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+/// `run 003`, or `runs 000–004, 007` for several (ascending), consecutive ones as a range.
+fn name_runs(runs: &[usize]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut k = 0;
+    while k < runs.len() {
+        let mut j = k;
+        while j + 1 < runs.len() && runs[j + 1] == runs[j] + 1 {
+            j += 1;
+        }
+        parts.push(if j > k {
+            format!("{:03}–{:03}", runs[k], runs[j])
+        } else {
+            format!("{:03}", runs[k])
+        });
+        k = j + 1;
+    }
+    let noun = if runs.len() == 1 { "run" } else { "runs" };
+    format!("{noun} {}", parts.join(", "))
 }
 
 /// Result alias for sets.
@@ -311,4 +340,30 @@ fn run_one(
     let text = serde_json::to_string_pretty(&record).expect("records serialise");
     write_atomic(&dir.join(format!("{stem}.json")), &text)?;
     Ok(record)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_runs_are_grouped_by_their_error() {
+        let failed: Vec<(usize, String)> = [0, 1, 2, 5, 7, 8]
+            .iter()
+            .map(|&i| (i, "dt too large".to_string()))
+            .chain([(3, "NaN velocity".to_string())])
+            .collect();
+        assert_eq!(
+            describe(&failed),
+            "runs 000–002, 005, 007–008: dt too large; run 003: NaN velocity"
+        );
+        let all = RunnerError::RunsFailed {
+            total: 40,
+            failed: (0..40).map(|i| (i, "bad dt".to_string())).collect(),
+        };
+        assert_eq!(
+            all.to_string(),
+            "40 of 40 runs failed: runs 000–039: bad dt"
+        );
+    }
 }
