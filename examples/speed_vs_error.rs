@@ -5,9 +5,13 @@
 //! `cargo run --release --example speed_vs_error -- [--out out/speed_vs_error] [--starts 40]
 //!  [--b-duration 90] [--gait-duration 5] [--only env|dt|radius|floor] [--configs KEY,..] [--reference DIR]
 //!  [--threads 2] [--cost-steps 1000]`
+//!
+//! `--chart-from FILE[@N]` draws `OUT/speed_vs_error.png` from the N-th sweep table in FILE
+//! (default the first) instead of running anything: for a table merged from several calls
+//! (`tools/pareto.py`), e.g. `--chart-from docs/accuracy.md@2 --out docs/figures` and a rename.
 
 use clap::Parser;
-use shoal::sweep::{run_sweep, SweepOptions};
+use shoal::sweep::{chart_from_table, run_sweep, SweepOptions};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -41,10 +45,32 @@ struct Args {
     /// Steps timed per block for the cost column (0: cost from the runs).
     #[arg(long, default_value_t = 1000)]
     cost_steps: u64,
+    /// Only draw the chart of the N-th sweep table in FILE (`FILE@N`, default the first).
+    #[arg(long, value_name = "FILE[@N]")]
+    chart_from: Option<String>,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a = Args::parse();
+    if let Some(spec) = &a.chart_from {
+        let (path, nth) = match spec.rsplit_once('@') {
+            Some((p, n)) => (
+                p,
+                n.parse()
+                    .map_err(|_| format!("--chart-from {spec}: `{n}` is not a table number"))?,
+            ),
+            None => (spec.as_str(), 1),
+        };
+        let text =
+            std::fs::read_to_string(path).map_err(|e| format!("--chart-from {path}: {e}"))?;
+        let chart =
+            chart_from_table(&text, nth).map_err(|e| format!("--chart-from {spec}: {e}"))?;
+        std::fs::create_dir_all(&a.out)?;
+        let png = a.out.join("speed_vs_error.png");
+        shoal::render::save_png(&chart, &png)?;
+        println!("wrote {}", png.display());
+        return Ok(());
+    }
     let table = run_sweep(&SweepOptions {
         out: a.out,
         starts: a.starts,

@@ -692,7 +692,8 @@ fn markdown(rows: &[(Config, Row)], opts: &SweepOptions) -> String {
         },
         open_reach(),
     );
-    s += "| # | sweep | configuration | cost (s/s) | forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |\n";
+    s += TABLE_HEADER;
+    s += " forward speed (m/s) | error | turning rate (rad/s) | error | B endpoint error (m) | B runs | status |\n";
     s += "|---|---|---|---|---|---|---|---|---|---|---|\n";
     let sc = scores(rows);
     for (i, ((_, r), (cost, b, fwd, turn))) in rows.iter().zip(&sc).enumerate() {
@@ -815,9 +816,70 @@ fn pareto(sc: &[Scores], error: impl Fn(&Scores) -> Option<f64>) -> Vec<usize> {
 /// Two panels, Swimmer B's endpoint error and the forward-speed error, each against the cost
 /// on a log axis, the Pareto front marked; points are labelled with their row number.
 fn chart(rows: &[(Config, Row)]) -> Result<Pixmap, crate::render::RenderError> {
-    let sc = scores(rows);
+    chart_of(&scores(rows))
+}
+
+/// The header of the sweep's table, as [`run_sweep`] writes it.
+const TABLE_HEADER: &str = "| # | sweep | configuration | cost (s/s) |";
+
+/// The chart [`run_sweep`] draws, from a sweep table instead of the runs: the `nth` table
+/// (from 1) under the sweep's header in `markdown`, for instance one whose rows were merged
+/// from several calls (`tools/pareto.py`) and copied into a document. Cells that are not
+/// numbers (`—`) leave the point out, as for a failed configuration.
+pub fn chart_from_table(markdown: &str, nth: usize) -> Result<Pixmap, Box<dyn std::error::Error>> {
+    let sc = table_scores(markdown, nth)?;
+    Ok(chart_of(&sc)?)
+}
+
+/// The scores of the rows of the `nth` sweep table in `markdown` (see [`chart_from_table`]):
+/// cost, B endpoint error, forward-speed error and turning-rate error, by the table's columns.
+fn table_scores(markdown: &str, nth: usize) -> Result<Vec<Scores>, String> {
+    let mut lines = markdown.lines();
+    let mut found = 0;
+    for line in lines.by_ref() {
+        if line.starts_with(TABLE_HEADER) {
+            found += 1;
+            if found == nth {
+                break;
+            }
+        }
+    }
+    if found < nth || nth == 0 {
+        return Err(format!(
+            "table {nth}: the text holds {found} sweep table(s) (header `{TABLE_HEADER}`)"
+        ));
+    }
+    let number = |cell: &str| cell.trim().parse::<f64>().ok();
+    let mut scores = Vec::new();
+    for line in lines.skip(1) {
+        let cells: Vec<&str> = line.trim().trim_matches('|').split('|').collect();
+        if !line.starts_with('|') || cells.len() < 11 {
+            break;
+        }
+        if number(cells[0]) != Some((scores.len() + 1) as f64) {
+            return Err(format!(
+                "row {}: expected the number {} in the first column, found `{}`",
+                scores.len() + 1,
+                scores.len() + 1,
+                cells[0].trim()
+            ));
+        }
+        scores.push((
+            number(cells[3]),
+            number(cells[8]),
+            number(cells[5]),
+            number(cells[7]),
+        ));
+    }
+    if scores.is_empty() {
+        return Err(format!("table {nth} has no rows"));
+    }
+    Ok(scores)
+}
+
+fn chart_of(sc: &[Scores]) -> Result<Pixmap, crate::render::RenderError> {
     let panel = |error: fn(&Scores) -> Option<f64>, title: &str| {
-        let front = pareto(&sc, error);
+        let front = pareto(sc, error);
         let points: Vec<ScatterPoint> = sc
             .iter()
             .enumerate()
@@ -850,6 +912,38 @@ mod tests {
 
     fn keys(opts: &SweepOptions) -> Vec<String> {
         selected(opts).0.iter().map(Config::key).collect()
+    }
+
+    #[test]
+    fn a_table_read_back_gives_the_fronts_its_document_states() {
+        // docs/accuracy.md's 40 x 90 s table (the second sweep table there) was merged from
+        // several calls; the fronts its text states must be the ones its numbers give, and the
+        // chart drawn from it must be its chart.
+        let doc = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/accuracy.md"));
+        let sc = table_scores(doc, 2).unwrap();
+        assert_eq!(sc.len(), 30);
+        let rows = |front: Vec<usize>| front.iter().map(|i| i + 1).collect::<Vec<_>>();
+        assert_eq!(
+            rows(pareto(&sc, |x| x.1)),
+            [14, 4, 12, 1],
+            "B endpoint error"
+        );
+        assert_eq!(rows(pareto(&sc, |x| x.2)), [14, 17, 19, 1], "forward speed");
+        assert_eq!(
+            rows(pareto_joint(&sc)),
+            [14, 17, 26, 19, 4, 29, 12, 13, 1],
+            "all three"
+        );
+        assert!(doc.contains(
+            "Pareto fronts: **B endpoint error rows 14, 4, 12, 1**; forward-speed error rows 14, 17, 19, 1;\n\
+             all three errors at once rows 14, 17, 26, 19, 4, 29, 12, 13, 1."
+        ));
+        // Row 18 failed: no point. Row 4 is open water's default.
+        assert_eq!(sc[17], (None, None, None, None));
+        assert_eq!(sc[3], (Some(0.073), Some(0.42), Some(0.018), Some(0.016)));
+        assert!(chart_from_table(doc, 2).is_ok());
+        assert!(table_scores(doc, 3).is_err(), "only two sweep tables");
+        assert!(table_scores("no table", 1).is_err());
     }
 
     #[test]
