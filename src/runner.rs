@@ -189,6 +189,12 @@ pub fn prepare_dir(scenario: &Scenario, dir: &Path) -> RunnerResult<()> {
         let previous = Scenario::load(&stored)
             .map_err(|e| mismatch(format!("its scenario.ron does not load: {e}")))?;
         if previous != *scenario {
+            // `--runs` raised on a folder: the stored runs are the longer set's first ones (random
+            // starts extend the same sequence), so they are kept and the folder records the
+            // longer set.
+            if extends(&previous, scenario) {
+                return write_atomic(&stored, &scenario.to_ron());
+            }
             return Err(mismatch(differences(&previous, scenario)));
         }
         return Ok(());
@@ -201,6 +207,16 @@ pub fn prepare_dir(scenario: &Scenario, dir: &Path) -> RunnerResult<()> {
         return Err(mismatch("run files without a scenario.ron".into()));
     }
     write_atomic(&stored, &scenario.to_ron())
+}
+
+/// True when `longer` is `shorter` with more starts after the same ones.
+fn extends(shorter: &Scenario, longer: &Scenario) -> bool {
+    let only_starts_differ = Scenario {
+        starts: longer.starts.clone(),
+        ..shorter.clone()
+    } == *longer;
+    let (a, b) = (shorter.starts(), longer.starts());
+    only_starts_differ && b.len() > a.len() && b[..a.len()] == a[..]
 }
 
 /// Names the top-level fields that differ.
@@ -219,7 +235,7 @@ fn differences(a: &Scenario, b: &Scenario) -> String {
         d.push("source");
     }
     if a.starts != b.starts {
-        d.push("starts (or --runs)");
+        d.push("starts (or --runs: a set can be extended with more runs, not cut short)");
     }
     if a.duration != b.duration {
         d.push("duration");

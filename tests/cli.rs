@@ -1,5 +1,6 @@
 //! The `shoal` program end to end: a tiny drag-environment set run by the built binary,
-//! resumed after one run's result is deleted, and refused against a different scenario.
+//! resumed after one run's result is deleted, refused against a different scenario, and
+//! extended with more runs.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -138,6 +139,43 @@ fn runs_resumes_and_refuses_a_different_scenario() {
         first[0],
         "refused call changed results"
     );
+
+    // More runs extend the set: random starts draw the same first three, which are kept.
+    let (ok, log) = shoal(&["run", s, "--out", o, "--runs", "5", "--quiet"]);
+    assert!(ok, "extended run failed: {log}");
+    for i in 0..3 {
+        assert!(log.contains(&format!("run_{i:03}: kept")), "{log}");
+    }
+    assert!(
+        log.contains("run_003: done") && log.contains("run_004: done"),
+        "{log}"
+    );
+    let summary = json(&out.join("summary.json"));
+    let runs: Vec<_> = summary["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .cloned()
+        .map(without_wall)
+        .collect();
+    assert_eq!(runs.len(), 5);
+    assert_eq!(runs[..3], first[..], "the kept runs");
+    // Drawing five afresh gives the same five runs.
+    let fresh = dir.join("fresh");
+    let f = fresh.to_str().unwrap();
+    let (ok, log) = shoal(&["run", s, "--out", f, "--runs", "5", "--quiet"]);
+    assert!(ok, "{log}");
+    for (i, run) in runs.iter().enumerate() {
+        assert_eq!(
+            &without_wall(json(&fresh.join(format!("run_{i:03}.json")))),
+            run,
+            "run {i}"
+        );
+    }
+    // Fewer runs would leave results the folder's set no longer holds: refused.
+    let (ok, log) = shoal(&["run", s, "--out", o, "--runs", "2", "--quiet"]);
+    assert!(!ok);
+    assert!(log.contains("not cut short"), "{log}");
 }
 
 #[test]
