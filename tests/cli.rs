@@ -47,6 +47,18 @@ fn without_wall(mut v: serde_json::Value) -> serde_json::Value {
     v
 }
 
+/// The run records `summary.json` lists, without their wall-clock times.
+fn summary_runs(out: &Path) -> Vec<serde_json::Value> {
+    let summary = json(&out.join("summary.json"));
+    summary["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .cloned()
+        .map(without_wall)
+        .collect()
+}
+
 fn mtime(path: &Path) -> std::time::SystemTime {
     std::fs::metadata(path).unwrap().modified().unwrap()
 }
@@ -117,14 +129,7 @@ fn runs_resumes_and_refuses_a_different_scenario() {
         "redone run differs"
     );
     assert_eq!(std::fs::read(out.join("run_001.csv")).unwrap(), first_csv);
-    let summary = json(&out.join("summary.json"));
-    let runs: Vec<_> = summary["runs"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .cloned()
-        .map(without_wall)
-        .collect();
+    let runs = summary_runs(&out);
     assert_eq!(runs, first);
 
     // Another seed is another scenario: refused, and nothing is touched.
@@ -150,14 +155,7 @@ fn runs_resumes_and_refuses_a_different_scenario() {
         log.contains("run_003: done") && log.contains("run_004: done"),
         "{log}"
     );
-    let summary = json(&out.join("summary.json"));
-    let runs: Vec<_> = summary["runs"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .cloned()
-        .map(without_wall)
-        .collect();
+    let runs = summary_runs(&out);
     assert_eq!(runs.len(), 5);
     assert_eq!(runs[..3], first[..], "the kept runs");
     // Drawing five afresh gives the same five runs.
