@@ -604,7 +604,7 @@ pub fn run_sweep(opts: &SweepOptions) -> Result<String, Box<dyn std::error::Erro
     let table = markdown(&rows, opts);
     std::fs::write(opts.out.join("speed_vs_error.md"), &table)?;
     let png = opts.out.join("speed_vs_error.png");
-    save_png(&chart(&rows)?, &png)?;
+    save_png(&chart(&scores(&rows))?, &png)?;
     eprintln!(
         "wrote {} and {}",
         opts.out.join("speed_vs_error.md").display(),
@@ -813,12 +813,6 @@ fn pareto(sc: &[Scores], error: impl Fn(&Scores) -> Option<f64>) -> Vec<usize> {
     front.into_iter().map(|p| p.0).collect()
 }
 
-/// Two panels, Swimmer B's endpoint error and the forward-speed error, each against the cost
-/// on a log axis, the Pareto front marked; points are labelled with their row number.
-fn chart(rows: &[(Config, Row)]) -> Result<Pixmap, crate::render::RenderError> {
-    chart_of(&scores(rows))
-}
-
 /// The header of the sweep's table, as [`run_sweep`] writes it.
 const TABLE_HEADER: &str = "| # | sweep | configuration | cost (s/s) |";
 
@@ -828,7 +822,7 @@ const TABLE_HEADER: &str = "| # | sweep | configuration | cost (s/s) |";
 /// numbers (`—`) leave the point out, as for a failed configuration.
 pub fn chart_from_table(markdown: &str, nth: usize) -> Result<Pixmap, Box<dyn std::error::Error>> {
     let sc = table_scores(markdown, nth)?;
-    Ok(chart_of(&sc)?)
+    Ok(chart(&sc)?)
 }
 
 /// The scores of the rows of the `nth` sweep table in `markdown` (see [`chart_from_table`]):
@@ -877,7 +871,9 @@ fn table_scores(markdown: &str, nth: usize) -> Result<Vec<Scores>, String> {
     Ok(scores)
 }
 
-fn chart_of(sc: &[Scores]) -> Result<Pixmap, crate::render::RenderError> {
+/// Two panels, Swimmer B's endpoint error and the forward-speed error, each against the cost
+/// on a log axis, the Pareto front marked; points are labelled with their row number.
+fn chart(sc: &[Scores]) -> Result<Pixmap, crate::render::RenderError> {
     let panel = |error: fn(&Scores) -> Option<f64>, title: &str| {
         let front = pareto(sc, error);
         let points: Vec<ScatterPoint> = sc

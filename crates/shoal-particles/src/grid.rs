@@ -191,15 +191,7 @@ impl Grid {
             bounds.push(start as u32);
             let next_row = key_row(keys[start]) + 1;
             let next_key = ((next_row + FIELD_BIAS) as u64) << 32;
-            // Galloping from the row's start: a row is a few hundred slots, and a search over
-            // all the keys left would miss the cache at every probe.
-            let mut step = 64;
-            while start + step < n && keys[start + step] < next_key {
-                start += step;
-                step *= 2;
-            }
-            let end = (start + step + 1).min(n);
-            start += keys[start..end].partition_point(|&k| k < next_key);
+            start = first_at_or_after(keys, start, next_key);
         }
         bounds.push(n as u32);
         let strips = bounds.len() - 1;
@@ -296,8 +288,9 @@ pub(crate) fn keys_in_box(
 }
 
 /// The first index from `start` on whose key is at least `key` (`keys` sorted), galloping
-/// from `start`: a box's next row begins a row's length on, and a search over all the keys
-/// left would miss the cache at every probe (a tank wall's box spans two hundred rows).
+/// from `start`: the next row begins a row's length on (a few hundred slots), and a search
+/// over all the keys left would miss the cache at every probe (the strips are found row by
+/// row, and a tank wall's box spans two hundred rows).
 #[inline]
 fn first_at_or_after(keys: &[u64], start: usize, key: u64) -> usize {
     let n = keys.len();
